@@ -14,6 +14,7 @@ packages=(
   libtomlplusplus-dev    # problem files
   nlohmann-json3-dev     # JSON results
   libcli11-dev           # command line
+  gnuplot-nox            # tomp solve --plot
   libnlopt-dev           # bench/ only: peer SLSQP
   libboost-dev           # bench/ only: peer integrators (Boost.Odeint)
 )

@@ -38,6 +38,8 @@ void SolveOptions::validate() const {
   positive("ode_tolerance", ode_tolerance);
   positive("rk4_step", rk4_step);
   positive("integral_tolerance", integral_tolerance);
+  positive("kkt_tolerance", kkt_tolerance);
+  positive("feasibility_tolerance", feasibility_tolerance);
   if (rk4_step > 1.0) {
     problems.push_back(fmt::format("rk4_step = {} must not exceed 1 (normalized time)", rk4_step));
   }

@@ -240,6 +240,8 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   nlp::SlsqpOptions nlp_options;
   nlp_options.accuracy = options.tolerance;
   nlp_options.max_iterations = options.max_iterations;
+  nlp_options.kkt_tolerance = options.kkt_tolerance;
+  nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {
     const IterationProgress progress{.iteration = record.iteration,
                                      .objective = sign * record.objective,

@@ -46,6 +46,12 @@ struct SolveOptions {
   double tolerance = 1e-6;
   /// SLSQP iteration limit (the paper's ITER).
   int max_iterations = 200;
+  /// SLSQP's KKT test: a stop because f or x no longer changes is "converged" only when the
+  /// KKT measure is below this (nlp::SlsqpOptions::kkt_tolerance).
+  double kkt_tolerance = 1e-4;
+  /// Largest constraint violation of the NLP accepted at a converged point, in the units of
+  /// the (scaled) constraints (nlp::SlsqpOptions::feasibility_tolerance).
+  double feasibility_tolerance = 1e-6;
   /// Integrator (DOPRI5 by default; RK4 runs with fixed steps of rk4_step in normalized time).
   ode::Method integrator = ode::Method::kDopri5;
   /// Integrator relative and absolute tolerance (rtol = atol).
