@@ -16,6 +16,7 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)  # problem files (src/loader)
 
 configure_file(cmake/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/tomp/version.hpp" @ONLY)
 
@@ -32,7 +33,7 @@ target_include_directories(tomp
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tomp
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:tomp_warnings>)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus $<BUILD_INTERFACE:tomp_warnings>)
 set_target_properties(tomp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(TOMP_BUILD_TESTS)
