@@ -5,5 +5,6 @@
 #include "tomp/ocp/model_functions.hpp"
 #include "tomp/ocp/options.hpp"
 #include "tomp/ocp/problem.hpp"
+#include "tomp/ocp/refine.hpp"
 #include "tomp/ocp/solution.hpp"
 #include "tomp/ocp/solve.hpp"

@@ -69,6 +69,45 @@ std::string DerivativeCheck::report() const {
   return out;
 }
 
+std::string SolutionCheck::report() const {
+  if (!done) {
+    return "a-posteriori check:       not done\n";
+  }
+  std::string out = fmt::format(
+      "a-posteriori check:       ode tolerance {:.1e}, grid x{} ({} points): path violation "
+      "{:.3e}{}, constraint violation {:.3e}, objective drift {:.3e}\n",
+      ode_tolerance,
+      refinement,
+      grid_points,
+      max_path_violation,
+      worst_constraint.empty() ? std::string()
+                               : fmt::format(" ({} at t={:.6g})", worst_constraint, worst_time),
+      max_constraint_violation,
+      objective_drift);
+  if (constraints.empty()) {
+    return out;
+  }
+  // Units are each constraint's own; "closest" is where a satisfied constraint has the
+  // smallest margin.
+  out += fmt::format("  {:<24} {:>12} {:>12} {:>12} {:>12} {:>8}\n",
+                     "constraint",
+                     "violation",
+                     "at t",
+                     "value",
+                     "bound",
+                     "regions");
+  for (const auto& c : constraints) {
+    out += fmt::format("  {:<24} {:>12.4e} {:>12.6g} {:>12.6g} {:>12.6g} {:>8}\n",
+                       c.name,
+                       c.worst_violation,
+                       c.worst_time,
+                       c.worst_value,
+                       c.worst_bound,
+                       c.regions.size());
+  }
+  return out;
+}
+
 std::string Solution::full_report() const {
   std::string out;
   out += fmt::format("status:                   {}\n", to_string(status));
@@ -95,17 +134,7 @@ std::string Solution::full_report() const {
   out += fmt::format("rhs evaluations:          {}\n", rhs_evaluations);
   out += fmt::format("solve time:               {:.6f} s\n", solve_seconds);
   if (check.done) {
-    out += fmt::format(
-        "a-posteriori check:       ode tolerance {:.1e}, grid x{}: path violation {:.3e}{}, "
-        "constraint violation {:.3e}, objective drift {:.3e}\n",
-        check.ode_tolerance,
-        check.refinement,
-        check.max_path_violation,
-        check.worst_constraint.empty()
-            ? std::string()
-            : fmt::format(" ({} at t={:.6g})", check.worst_constraint, check.worst_time),
-        check.max_constraint_violation,
-        check.objective_drift);
+    out += check.report();
   }
   if (derivative_check.done) {
     out += derivative_check.report();

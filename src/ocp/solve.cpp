@@ -12,6 +12,7 @@
 #include <limits>
 #include <ostream>
 
+#include "check.hpp"
 #include "evaluator.hpp"
 #include "tomp/error.hpp"
 
@@ -133,61 +134,6 @@ void fill_results(const Problem& problem,
       trajectory.controls(c, k) = simulator.control_value(static_cast<int>(c), s);
     }
   }
-}
-
-/// Re-integrates at a tighter tolerance and evaluates every path constraint and state bound
-/// on a refined grid.
-SolutionCheck check_solution(const Problem& problem,
-                             const detail::Transcription& tr,
-                             const SolveOptions& options,
-                             const Eigen::VectorXd& physical,
-                             double objective) {
-  SolutionCheck check;
-  check.ode_tolerance = std::max(options.ode_tolerance * 1e-2, 1e-13);
-  check.refinement = options.check_refinement;
-  detail::Simulator<double> simulator(tr, options, check.ode_tolerance);
-  int points = options.communication_points;
-  for (const auto& path : problem.path_constraints()) {
-    points = std::max(points, path.options.points);
-  }
-  const auto samples = detail::uniform_points((points - 1) * options.check_refinement + 1);
-  const auto status = simulator.run(physical, nullptr, samples);
-  if (!status.ok) {
-    return check;
-  }
-  check.done = true;
-  check.max_path_violation = 0.0;
-  auto record = [&](double violation, const std::string& name, double s) {
-    if (violation > check.max_path_violation) {
-      check.max_path_violation = violation;
-      check.worst_constraint = name;
-      check.worst_time = simulator.time_at(s);
-    }
-  };
-  const auto num_states = static_cast<Eigen::Index>(problem.states().size());
-  for (std::size_t j = 0; j < samples.size(); ++j) {
-    const Eigen::VectorXd y = simulator.extra_state(static_cast<int>(j));
-    const double s = samples[j];
-    for (std::size_t p = 0; p < problem.path_constraints().size(); ++p) {
-      const auto& path = problem.path_constraints()[p];
-      const double v = simulator.path_value(static_cast<int>(p), s, y);
-      record(std::max({0.0, path.options.lower - v, v - path.options.upper}) / path.options.scale,
-             path.name,
-             s);
-    }
-    for (Eigen::Index i = 0; i < num_states; ++i) {
-      const auto& state = problem.states()[static_cast<std::size_t>(i)];
-      record(std::max({0.0, state.options.lower - y[i], y[i] - state.options.upper}),
-             state.name + " bounds",
-             s);
-    }
-  }
-  Eigen::VectorXd c;
-  simulator.constraints(c);
-  check.max_constraint_violation = violation_of(c, tr.num_equalities());
-  const double checked = problem.maximize() ? -simulator.objective() : simulator.objective();
-  check.objective_drift = std::abs(checked - objective);
-  return check;
 }
 
 DerivativeCheck compare_derivatives(const detail::Transcription& tr,
@@ -330,7 +276,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   solution.rhs_evaluations = evaluator.rhs_evaluations();
   solution.solve_seconds = seconds_since(start_time);
   if (options.check_solution && std::isfinite(solution.objective)) {
-    solution.check = check_solution(problem, tr, options, physical, solution.objective);
+    solution.check = detail::check_solution(problem, tr, options, physical, solution.objective);
   }
   return solution;
 }

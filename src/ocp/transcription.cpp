@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "validation.hpp"
 
 namespace tomp::ocp::detail {
 
@@ -34,6 +37,36 @@ double variable_scale(double requested, double lower, double upper) {
 int sample_index(const std::vector<double>& samples, double s) {
   const auto it = std::lower_bound(samples.begin(), samples.end(), s);
   return static_cast<int>(it - samples.begin());
+}
+
+/// Throws InvalidArgument for extra communication points of an unknown constraint or
+/// outside [0, 1].
+void check_extra_points(const Problem& problem, const SolveOptions& options) {
+  std::vector<std::string> errors;
+  for (const auto& extra : options.extra_communication_points) {
+    bool known = false;
+    for (const auto& path : problem.path_constraints()) {
+      known =
+          known || (path.name == extra.constraint && path.options.method == PathMethod::kPointwise);
+    }
+    for (const auto& state : problem.states()) {
+      known = known || (state.name + " bounds" == extra.constraint &&
+                        (std::isfinite(state.options.lower) || std::isfinite(state.options.upper)));
+    }
+    if (!known) {
+      errors.push_back(fmt::format(
+          "extra_communication_points: '{}' is neither a pointwise path constraint nor the bounds "
+          "of a bounded state",
+          extra.constraint));
+    }
+    for (const double s : extra.points) {
+      if (!(s >= 0.0 && s <= 1.0)) {
+        errors.push_back(fmt::format(
+            "extra_communication_points: point {} of '{}' is outside [0, 1]", s, extra.constraint));
+      }
+    }
+  }
+  throw_if_any("invalid solve options", errors);
 }
 
 }  // namespace
@@ -122,24 +155,37 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
   }
 
   // Fixed sample times: the communication grids of the pointwise path constraints and of
-  // the bounded states.
-  auto grid_of = [&](int points) {
-    return uniform_points(points > 0 ? points : options.communication_points);
-  };
-  for (const auto& path : paths) {
-    if (path.options.method == PathMethod::kPointwise) {
-      const auto grid = grid_of(path.options.points);
-      samples_.insert(samples_.end(), grid.begin(), grid.end());
+  // the bounded states, each with its extra points.
+  const auto& states = problem.states();
+  auto extra_points = [&](const std::string& name) {
+    std::vector<double> points;
+    for (const auto& extra : options.extra_communication_points) {
+      if (extra.constraint == name) {
+        points.insert(points.end(), extra.points.begin(), extra.points.end());
+      }
     }
+    return points;
+  };
+  auto grid_of = [&](int points, const std::string& name) {
+    auto grid = uniform_points(points > 0 ? points : options.communication_points);
+    const auto extra = extra_points(name);
+    grid.insert(grid.end(), extra.begin(), extra.end());
+    std::sort(grid.begin(), grid.end());
+    grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+    return grid;
+  };
+  check_extra_points(problem, options);
+  std::vector<std::vector<double>> path_grids, state_grids;
+  for (const auto& path : paths) {
+    path_grids.push_back(path.options.method == PathMethod::kPointwise
+                             ? grid_of(path.options.points, path.name)
+                             : std::vector<double>{});
+    samples_.insert(samples_.end(), path_grids.back().begin(), path_grids.back().end());
   }
-  const auto state_grid = grid_of(0);
-  bool any_bounded_state = false;
-  for (const auto& state : problem.states()) {
-    any_bounded_state = any_bounded_state || std::isfinite(state.options.lower) ||
-                        std::isfinite(state.options.upper);
-  }
-  if (any_bounded_state) {
-    samples_.insert(samples_.end(), state_grid.begin(), state_grid.end());
+  for (const auto& state : states) {
+    const bool bounded = std::isfinite(state.options.lower) || std::isfinite(state.options.upper);
+    state_grids.push_back(bounded ? grid_of(0, state.name + " bounds") : std::vector<double>{});
+    samples_.insert(samples_.end(), state_grids.back().begin(), state_grids.back().end());
   }
   std::sort(samples_.begin(), samples_.end());
   samples_.erase(std::unique(samples_.begin(), samples_.end()), samples_.end());
@@ -150,7 +196,6 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
     raw_.push_back({RawKind::kBoundary, static_cast<int>(b), -1, boundary[b].name});
     add_rows(static_cast<int>(raw_.size()) - 1, boundary[b].bounds);
   }
-  const auto& states = problem.states();
   for (std::size_t i = 0; i < states.size(); ++i) {
     if (states[i].options.final) {
       raw_.push_back({RawKind::kFinalState, static_cast<int>(i), -1, states[i].name + "(b)"});
@@ -167,7 +212,7 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
                {.upper = options.integral_tolerance, .scale = path.options.scale});
       continue;
     }
-    for (const double s : grid_of(path.options.points)) {
+    for (const double s : path_grids[p]) {
       raw_.push_back({RawKind::kPathPoint,
                       static_cast<int>(p),
                       sample_index(samples_, s),
@@ -180,7 +225,7 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
     if (!std::isfinite(opt.lower) && !std::isfinite(opt.upper)) {
       continue;
     }
-    for (const double s : state_grid) {
+    for (const double s : state_grids[i]) {
       raw_.push_back({RawKind::kStateBound,
                       static_cast<int>(i),
                       sample_index(samples_, s),

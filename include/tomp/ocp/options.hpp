@@ -7,6 +7,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "tomp/nlp.hpp"
 #include "tomp/ode.hpp"
@@ -40,6 +41,15 @@ struct IterationProgress {
   double elapsed_seconds = 0.0;  ///< wall time since the solve started
 };
 
+/// Communication points added to one constraint's grid (SolveOptions::extra_communication_points).
+struct ExtraCommunicationPoints {
+  /// A path constraint's name, or "<state> bounds" for the bounds of a state — the names of
+  /// the a-posteriori check (ConstraintCheck::name).
+  std::string constraint;
+  /// Normalized times s = (t − a)/(b − a) in [0, 1], in any order.
+  std::vector<double> points;
+};
+
 /// Options of tomp::ocp::solve.
 struct SolveOptions {
   /// SLSQP accuracy (the paper's ACC): stopping tolerance of the NLP.
@@ -69,6 +79,11 @@ struct SolveOptions {
   int threads = 1;
   /// Default communication grid size for path constraints and state bounds.
   int communication_points = 41;
+  /// Points where a pointwise path constraint or a state's bounds are imposed in addition
+  /// to its equally spaced grid: the way to impose a limit more densely where it is active
+  /// without enlarging every grid (ocp::solve_refined fills this from the a-posteriori
+  /// check). The solve throws InvalidArgument for an unknown name or a point outside [0, 1].
+  std::vector<ExtraCommunicationPoints> extra_communication_points{};
   /// Samples of the returned trajectory (equally spaced, plus every control knot).
   int output_points = 201;
   /// Bound of the integrated squared violation of PathMethod::kIntegral constraints.

@@ -59,13 +59,48 @@ struct IterationRecord {
   double kkt = 0.0;
 };
 
+/// One stretch of the a-posteriori check's grid on which a constraint is violated: a run of
+/// consecutive violating samples (typically the bump between two communication points).
+struct ViolationRegion {
+  double begin_time = std::numeric_limits<double>::quiet_NaN();  ///< first violating sample
+  double end_time = std::numeric_limits<double>::quiet_NaN();    ///< last violating sample
+  double worst_time = std::numeric_limits<double>::quiet_NaN();  ///< where the violation peaks
+  double worst_violation = 0.0;  ///< the peak, in the constraint's own units
+};
+
+/// The a-posteriori check of one path constraint or one bounded state on the check's grid.
+/// Every amount is in the constraint's own units (the path constraint's ξ, or the state),
+/// not divided by a scale.
+struct ConstraintCheck {
+  /// The path constraint's name, or "<state> bounds" for a bounded state.
+  std::string name;
+  bool state_bound = false;                                 ///< a state bound, not a ξ
+  double lower = -std::numeric_limits<double>::infinity();  ///< its lower bound
+  double upper = std::numeric_limits<double>::infinity();   ///< its upper bound
+  /// max over the grid of max(0, lower − v, v − upper): 0 when the constraint holds.
+  double worst_violation = 0.0;
+  /// Where the constraint comes closest to (or goes furthest beyond) a bound: absolute
+  /// time, the value there and that bound. For a satisfied constraint this is the point of
+  /// the smallest margin, so an almost active limit is visible too.
+  double worst_time = std::numeric_limits<double>::quiet_NaN();
+  double worst_value = std::numeric_limits<double>::quiet_NaN();
+  double worst_bound = std::numeric_limits<double>::quiet_NaN();
+  /// The stretches where it is violated, in time order.
+  std::vector<ViolationRegion> regions;
+};
+
 /// The a-posteriori check: the optimal controls re-integrated at a tighter tolerance and
-/// every path constraint evaluated on a refined grid.
+/// every path constraint and state bound evaluated on a refined grid.
 struct SolutionCheck {
   bool done = false;  ///< false when the check was switched off or failed
   double ode_tolerance = std::numeric_limits<double>::quiet_NaN();  ///< tolerance used
   int refinement = 0;                                               ///< grid refinement
-  /// Largest violation of any path constraint or state bound on the refined grids.
+  int grid_points = 0;  ///< samples of the check's grid (equally spaced on [a, b])
+  /// Every path constraint (in the problem's order), then every bounded state, each with
+  /// its own worst violation — a second violated limit is not hidden behind the first.
+  std::vector<ConstraintCheck> constraints;
+  /// Largest violation of any path constraint (divided by its scale) or state bound on the
+  /// refined grids: the maximum over `constraints`.
   double max_path_violation = std::numeric_limits<double>::quiet_NaN();
   /// Name and absolute time of that largest violation.
   std::string worst_constraint;
@@ -75,6 +110,8 @@ struct SolutionCheck {
   double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
   /// |objective(re-integrated) − objective|.
   double objective_drift = std::numeric_limits<double>::quiet_NaN();
+  /// A readable table: one line per constraint (worst violation, where, regions).
+  std::string report() const;
 };
 
 /// One entry of a derivative check.
