@@ -124,20 +124,23 @@ struct ManutecR3Setup {
 inline ocp::Problem make_manutec_r3(const ManutecR3Setup& setup = {}) {
   constexpr std::array<double, 3> q0 = {0.2286, 0.3107, 1.7541};
   constexpr std::array<double, 3> qf = {-0.1466, 0.7313, -1.8929};
+  constexpr std::array<const char*, 3> kAngleNames = {"q1", "q2", "q3"};
+  constexpr std::array<const char*, 3> kSpeedNames = {"qd1", "qd2", "qd3"};
+  constexpr std::array<const char*, 3> kControlNames = {"u1", "u2", "u3"};
   ocp::Problem problem;
   for (int i = 0; i < 3; ++i) {
     const double limit = setup.constrained ? ManutecR3Model::kAngleLimit[i] : ocp::kInfinity;
-    problem.add_state("q" + std::to_string(i + 1),
+    problem.add_state(kAngleNames[i],
                       {.initial = q0[i], .final = qf[i], .lower = -limit, .upper = limit});
   }
   for (int i = 0; i < 3; ++i) {
     const double limit = setup.constrained ? ManutecR3Model::kSpeedLimit[i] : ocp::kInfinity;
-    problem.add_state("qd" + std::to_string(i + 1),
+    problem.add_state(kSpeedNames[i],
                       {.initial = 0.0, .final = 0.0, .lower = -limit, .upper = limit});
   }
   for (int i = 0; i < 3; ++i) {
     problem.add_control(
-        "u" + std::to_string(i + 1),
+        kControlNames[i],
         {.lower = -1.0, .upper = 1.0, .guess = 0.0, .knots = setup.knots, .order = setup.order});
   }
   const auto tf =
