@@ -11,3 +11,8 @@ foreach(source IN LISTS example_sources)
     set_tests_properties(example.${name} PROPERTIES LABELS example TIMEOUT 300)
   endif()
 endforeach()
+# The robot's refinement route as well (the default run above covers the chain).
+if(TOMP_BUILD_TESTS)
+  add_test(NAME example.manutec_r3.refine COMMAND example_manutec_r3 --knots 6,11,21 --refine 1e-3)
+  set_tests_properties(example.manutec_r3.refine PROPERTIES LABELS example TIMEOUT 300)
+endif()
