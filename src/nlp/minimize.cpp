@@ -118,6 +118,9 @@ SlsqpSummary minimize(const NlpProblem& problem,
     jacobian.setConstant(m, n, kNaN);
     if (problem.gradients) {
       if (!problem.gradients(x, g, jacobian)) g.setConstant(n, kNaN);
+      // Without constraints, a Jacobian from ad::jacobian of an empty vector is 0x0: it has
+      // no entries either way, so take it as the 0 x n it stands for.
+      if (m == 0 && jacobian.size() == 0) jacobian.resize(0, n);
     } else {
       const int used = finite_difference_gradients(problem, x, f, c, options, g, jacobian);
       if (used < 0) {

@@ -27,6 +27,18 @@ const char* to_string(GradientMethod method) {
   return "unknown";
 }
 
+GradientMethod parse_gradient_method(std::string_view name) {
+  for (const GradientMethod candidate : {GradientMethod::kExact,
+                                         GradientMethod::kForward,
+                                         GradientMethod::kCentral,
+                                         GradientMethod::kAutomatic}) {
+    if (name == to_string(candidate)) return candidate;
+  }
+  throw InvalidArgument(fmt::format(
+      R"(unknown gradient method '{}': expected one of "exact", "forward", "central", "automatic")",
+      name));
+}
+
 void SolveOptions::validate() const {
   std::vector<std::string> problems;
   auto positive = [&](const char* name, double value) {

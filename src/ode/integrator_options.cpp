@@ -97,6 +97,14 @@ std::string_view to_string(Method method) noexcept {
   return "unknown";
 }
 
+Method parse_method(std::string_view name) {
+  for (const Method candidate : {Method::kRk4, Method::kRkf45, Method::kDopri5, Method::kDop853}) {
+    if (name == to_string(candidate)) return candidate;
+  }
+  throw InvalidArgument(fmt::format(
+      R"(unknown integrator '{}': expected one of "rk4", "rkf45", "dopri5", "dop853")", name));
+}
+
 std::string describe(IntegrationStatus status, double t_reached, const IntegrationStats& stats) {
   return fmt::format("{} at t = {} ({} accepted, {} rejected steps, {} evaluations)",
                      to_string(status),

@@ -39,9 +39,9 @@ struct Reference {
 
 /// A static NLP file, ready for nlp::minimize (problem.gradients is exact).
 struct NlpFile {
-  nlp::NlpProblem problem;                    ///< f is the objective as minimized (−f for maximize)
-  Eigen::VectorXd guess;                      ///< one entry per variable, in file order
-  std::vector<std::string> variable_names;    ///< in file order
+  nlp::NlpProblem problem;                  ///< f is the objective as minimized (−f for maximize)
+  Eigen::VectorXd guess;                    ///< one entry per variable, in file order
+  std::vector<std::string> variable_names;  ///< in file order
   std::vector<std::string> constraint_names;  ///< rows of c: equalities first, then inequalities
   bool maximize = false;                      ///< the file says maximize
   nlp::SlsqpOptions options;                  ///< from [options] and the overrides
@@ -62,6 +62,19 @@ struct ProblemFile {
 
   bool is_ocp() const { return std::holds_alternative<OcpFile>(content); }
 };
+
+/// One option of the [options] table (and of `--set`), for help texts and documentation.
+struct OptionDescription {
+  std::string name;           ///< the key, e.g. "ode_tolerance"
+  std::string type;           ///< "number", "integer", "string" or "boolean"
+  std::string default_value;  ///< the default as written in a file
+  std::string description;    ///< one sentence
+  bool ocp = true;            ///< accepted in optimal-control files
+  bool nlp = true;            ///< accepted in NLP files
+};
+
+/// Every option a problem file may set, in the order of the documentation.
+const std::vector<OptionDescription>& option_descriptions();
 
 /// Reads and checks a problem file. An override whose name is neither a constant of the
 /// file nor an option is an input error.

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 
 #include "tomp/nlp.hpp"
 #include "tomp/ode.hpp"
@@ -29,6 +30,10 @@ enum class GradientMethod {
 
 /// The name of a gradient method ("exact", "forward", "central", "automatic").
 const char* to_string(GradientMethod method);
+
+/// The gradient method named `name` (a name to_string gives); throws InvalidArgument for
+/// another name.
+GradientMethod parse_gradient_method(std::string_view name);
 
 /// One line of progress, passed to SolveOptions::callback after every SLSQP iteration.
 struct IterationProgress {

@@ -34,6 +34,9 @@ enum class Method {
 /// "rk4", "rkf45", "dopri5" or "dop853".
 std::string_view to_string(Method method) noexcept;
 
+/// The method named `name` (a name to_string gives); throws InvalidArgument for another name.
+Method parse_method(std::string_view name);
+
 /// Order of the propagated solution of a method (4, 5, 5, 8).
 int order_of(Method method) noexcept;
 
