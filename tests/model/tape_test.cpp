@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: Apache-2.0
+// The checker and the compiler: name resolution and its errors (exact text, with column),
+// cycles among definitions, constant folding and common-subexpression elimination
+// (observable as instruction counts), and the tape against direct evaluation on double and
+// on dual numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <thread>
+#include <tomp/ad.hpp>
+#include <vector>
+
+#include "tomp/model/expression.hpp"
+#include "tomp/model/tape_builder.hpp"
+
+namespace {
+
+using tomp::ParseError;
+using tomp::model::Expression;
+using tomp::model::parse_expression;
+using tomp::model::Scope;
+using tomp::model::Symbol;
+using tomp::model::Tape;
+using tomp::model::TapeBuilder;
+
+/// Inputs x, y, z (0, 1, 2); constant g = 9.81; forbidden u; definitions given as text.
+class TestScope : public Scope {
+ public:
+  explicit TestScope(std::map<std::string, std::string> definitions = {}) {
+    for (const auto& [name, text] : definitions) {
+      definitions_[name] = parse_expression(text, "m.toml", "definitions." + name);
+    }
+  }
+  Symbol lookup(std::string_view name) const override {
+    if (name == "x") return Symbol::make_input(0);
+    if (name == "y") return Symbol::make_input(1);
+    if (name == "z") return Symbol::make_input(2);
+    if (name == "g") return Symbol::make_constant(9.81);
+    if (name == "u") return Symbol::make_forbidden("control 'u' is not allowed in a test");
+    if (const auto it = definitions_.find(std::string(name)); it != definitions_.end()) {
+      return Symbol::make_definition(&it->second);
+    }
+    return {};
+  }
+
+ private:
+  std::map<std::string, Expression> definitions_;
+};
+
+Tape compile(const std::vector<std::string>& texts, const TestScope& scope = TestScope()) {
+  std::vector<Expression> expressions;
+  for (const std::string& text : texts) {
+    expressions.push_back(parse_expression(text, "m.toml", "dynamics.x"));
+  }
+  TapeBuilder builder(3);
+  for (const Expression& e : expressions) builder.add_output(builder.compile(e, scope));
+  return builder.finish();
+}
+
+double eval(const Tape& tape, double x, double y, double z, int output = 0) {
+  const double in[3] = {x, y, z};
+  std::vector<double> out(static_cast<std::size_t>(tape.num_outputs()));
+  tape.evaluate<double>([&](int i) { return in[i]; }, out.data());
+  return out[static_cast<std::size_t>(output)];
+}
+
+double eval1(const std::string& text, double x = 0.7, double y = -1.3, double z = 2.1) {
+  return eval(compile({text}), x, y, z);
+}
+
+std::string error_of(const std::string& text, const TestScope& scope = TestScope()) {
+  try {
+    compile({text}, scope);
+  } catch (const ParseError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(Tape, EveryOperationMatchesTheStandardLibrary) {
+  const double x = 0.7, y = -1.3, z = 2.1;
+  EXPECT_DOUBLE_EQ(eval1("x + y*z - x/z"), x + y * z - x / z);
+  EXPECT_DOUBLE_EQ(eval1("-x^2"), -(x * x));
+  EXPECT_DOUBLE_EQ(eval1("z^-2"), std::pow(z, -2.0));
+  EXPECT_DOUBLE_EQ(eval1("z^0.5"), std::pow(z, 0.5));
+  EXPECT_DOUBLE_EQ(eval1("z^x"), std::pow(z, x));
+  EXPECT_DOUBLE_EQ(eval1("2^z"), std::pow(2.0, z));
+  EXPECT_DOUBLE_EQ(eval1("y^3"), y * y * y);
+  EXPECT_DOUBLE_EQ(eval1("pow(z, 3)"), std::pow(z, 3.0));
+  EXPECT_DOUBLE_EQ(eval1("sin(x)+cos(x)+tan(x)"), std::sin(x) + std::cos(x) + std::tan(x));
+  EXPECT_DOUBLE_EQ(eval1("asin(x)+acos(x)+atan(y)"), std::asin(x) + std::acos(x) + std::atan(y));
+  EXPECT_DOUBLE_EQ(eval1("sinh(y)+cosh(y)+tanh(y)"), std::sinh(y) + std::cosh(y) + std::tanh(y));
+  EXPECT_DOUBLE_EQ(eval1("exp(y)+log(z)+log10(z)+sqrt(z)"),
+                   std::exp(y) + std::log(z) + std::log10(z) + std::sqrt(z));
+  EXPECT_DOUBLE_EQ(eval1("abs(y)"), 1.3);
+  EXPECT_DOUBLE_EQ(eval1("sign(y)"), -1.0);
+  EXPECT_DOUBLE_EQ(eval1("sign(x - x)"), 0.0);
+  EXPECT_DOUBLE_EQ(eval1("atan2(y, x)"), std::atan2(y, x));
+  EXPECT_DOUBLE_EQ(eval1("hypot(y, z)"), std::hypot(y, z));
+  EXPECT_DOUBLE_EQ(eval1("min(x, y)"), y);
+  EXPECT_DOUBLE_EQ(eval1("max(x, y)"), x);
+  EXPECT_DOUBLE_EQ(eval1("if(x, y, z)"), y);
+  EXPECT_DOUBLE_EQ(eval1("if(y, x, z)"), z);
+  EXPECT_DOUBLE_EQ(eval1("if(x - x, x, z)"), z);  // c > 0 only
+  EXPECT_DOUBLE_EQ(eval1("pi"), M_PI);
+  EXPECT_DOUBLE_EQ(eval1("e"), M_E);
+  EXPECT_DOUBLE_EQ(eval1("g*x"), 9.81 * x);
+  EXPECT_DOUBLE_EQ(eval1("3 - x"), 3.0 - x);
+  EXPECT_DOUBLE_EQ(eval1("3 / x"), 3.0 / x);
+  EXPECT_DOUBLE_EQ(eval1("x / 4"), x / 4.0);
+  EXPECT_DOUBLE_EQ(eval1("x - 4"), x - 4.0);
+  EXPECT_DOUBLE_EQ(eval1("4 + x"), 4.0 + x);
+  EXPECT_TRUE(std::isnan(eval1("log(y)")));
+}
+
+TEST(Tape, ConstantFoldingLeavesNoInstructions) {
+  const Tape tape = compile({"2*pi*g + sqrt(16) - 2^3 + max(1, 2)"});
+  EXPECT_EQ(tape.num_instructions(), 0);
+  double value = 0.0;
+  ASSERT_TRUE(tape.output_is_constant(0, &value));
+  EXPECT_DOUBLE_EQ(value, 2 * M_PI * 9.81 + 4.0 - 8.0 + 2.0);
+  EXPECT_TRUE(tape.used_inputs().empty());
+}
+
+TEST(Tape, ConstantSubexpressionsFoldInsideLargerOnes) {
+  // (2*3)*x: one multiplication by the folded 6, as an immediate operand.
+  const Tape tape = compile({"(2*3)*x"});
+  ASSERT_EQ(tape.num_instructions(), 1);
+  EXPECT_EQ(tape.code()[0].op, tomp::model::Op::kMulC);
+  EXPECT_EQ(tape.code()[0].imm, 6.0);
+  EXPECT_EQ(tape.num_constants(), 0);
+}
+
+TEST(Tape, ExactSimplifications) {
+  EXPECT_EQ(compile({"x*1 + 0"}).num_instructions(), 0);
+  EXPECT_EQ(compile({"1*x/1 - 0"}).num_instructions(), 0);
+  EXPECT_EQ(compile({"x^1"}).num_instructions(), 0);
+  EXPECT_EQ(compile({"-(-x)"}).num_instructions(), 0);
+  EXPECT_EQ(compile({"x^0"}).num_instructions(), 0);
+  EXPECT_EQ(compile({"if(1, x, y)"}).num_instructions(), 0);
+  const Tape neg = compile({"0 - x"});
+  ASSERT_EQ(neg.num_instructions(), 1);
+  EXPECT_EQ(neg.code()[0].op, tomp::model::Op::kNeg);
+  // Not simplified: 0*x is NaN for x = inf, so it stays.
+  EXPECT_EQ(compile({"0*x"}).num_instructions(), 1);
+}
+
+TEST(Tape, CommonSubexpressionsAreComputedOnce) {
+  // sin(theta) appears three times, v*... twice in the brachistochrone-like outputs.
+  const Tape shared = compile({"y*cos(x)", "y*sin(x)", "sin(x)", "y*sin(x) + 1"});
+  // cos, sin, mul, mul, addc: five instructions for four outputs.
+  EXPECT_EQ(shared.num_instructions(), 5);
+  // Commutative operands are recognised: x*y and y*x are one product.
+  EXPECT_EQ(compile({"x*y + y*x"}).num_instructions(), 2);
+  EXPECT_EQ(compile({"(x+y)^2 + (y+x)^2"}).num_instructions(), 3);
+  // A definition used twice is compiled once.
+  const TestScope scope(std::map<std::string, std::string>{{"s", "sin(x)*z"}});
+  EXPECT_EQ(compile({"s + s*s"}, scope).num_instructions(), 4);  // sin, mul, square, add
+}
+
+TEST(Tape, DeadCodeIsRemoved) {
+  const Expression a = parse_expression("sin(x)*cos(y)", "", "a");
+  const Expression b = parse_expression("x + 1", "", "b");
+  const TestScope scope;
+  TapeBuilder builder(3);
+  builder.compile(a, scope);  // checked, but not an output
+  builder.add_output(builder.compile(b, scope));
+  const Tape tape = builder.finish();
+  EXPECT_EQ(tape.num_instructions(), 1);
+  EXPECT_EQ(tape.used_inputs(), std::vector<int>{0});
+}
+
+TEST(Tape, ListingShowsTheProgram) {
+  const Tape tape = compile({"y*sin(x) + 2"});
+  EXPECT_EQ(tape.listing(),
+            "r3 = sin r0\n"
+            "r4 = mul r1 r3\n"
+            "r5 = addc r4 2\n"
+            "out0 = r5\n");
+}
+
+template <class D>
+void expect_dual_matches(const std::string& text) {
+  SCOPED_TRACE(text);
+  const Tape tape = compile({text});
+  const double in[3] = {0.7, 1.3, 2.1};
+  D dual_in[3];
+  for (int i = 0; i < 3; ++i) dual_in[i] = D::variable(in[i], i);
+  D result;
+  tape.evaluate<D>([&](int i) -> const D& { return dual_in[i]; }, &result);
+  // Value: bitwise the double evaluation (the dual numbers' contract).
+  EXPECT_EQ(result.value(), eval(tape, in[0], in[1], in[2]));
+  // Derivatives: central differences.
+  for (int i = 0; i < 3; ++i) {
+    const double h = 1e-6;
+    double plus[3] = {in[0], in[1], in[2]};
+    double minus[3] = {in[0], in[1], in[2]};
+    plus[i] += h;
+    minus[i] -= h;
+    const double fd =
+        (eval(tape, plus[0], plus[1], plus[2]) - eval(tape, minus[0], minus[1], minus[2])) /
+        (2 * h);
+    EXPECT_NEAR(result.derivative(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "direction " << i;
+  }
+}
+
+TEST(Tape, DualEvaluationGivesExactDerivatives) {
+  for (const char* text : {"x*y + y/z - 3*x",
+                           "-x^2 + z^-2 + y^3 + z^0.5 + z^x + 2^y",
+                           "sin(x)*cos(y) + tan(x) + asin(x/2) + acos(x/3) + atan(y)",
+                           "sinh(x) + cosh(y) + tanh(z) + exp(-x) + log(z) + log10(y) + sqrt(z)",
+                           "abs(x - y) + atan2(y, x) + hypot(x, z) + min(x, y) + max(y, z)",
+                           "if(x - 0.5, x*y, z) + sign(y)*x + pow(x, y)"}) {
+    expect_dual_matches<tomp::ad::Dual<3>>(text);
+    expect_dual_matches<tomp::ad::Dual<16>>(text);
+  }
+}
+
+TEST(Tape, ConcurrentEvaluationIsSafe) {
+  const Tape tape = compile({"sin(x)*y + exp(z)*x", "hypot(x, y)"});
+  std::vector<double> results(8);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 8; ++k) {
+    threads.emplace_back([&, k] {
+      double sum = 0.0;
+      for (int r = 0; r < 2000; ++r) {
+        const double in[3] = {0.1 * k, 0.2, 0.3 + 1e-4 * r};
+        double out[2];
+        tape.evaluate<double>([&](int i) { return in[i]; }, out);
+        sum += out[0] + out[1];
+      }
+      results[static_cast<std::size_t>(k)] = sum;
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 8; ++k) {
+    double sum = 0.0;
+    for (int r = 0; r < 2000; ++r)
+      sum +=
+          eval(tape, 0.1 * k, 0.2, 0.3 + 1e-4 * r, 0) + eval(tape, 0.1 * k, 0.2, 0.3 + 1e-4 * r, 1);
+    EXPECT_EQ(results[static_cast<std::size_t>(k)], sum);
+  }
+}
+
+TEST(Checker, ErrorMessages) {
+  EXPECT_EQ(error_of("vv*cos(x)"),
+            R"m(m.toml: dynamics.x: unknown name 'vv' at column 1 in "vv*cos(x)")m");
+  EXPECT_EQ(error_of("x + sinn(y)"),
+            R"m(m.toml: dynamics.x: unknown function 'sinn' at column 5 in "x + sinn(y)")m");
+  EXPECT_EQ(error_of("atan2(y)"),
+            R"m(m.toml: dynamics.x: 'atan2' takes 2 arguments, got 1 at column 1 in "atan2(y)")m");
+  EXPECT_EQ(error_of("2*sin(x, y)"),
+            R"m(m.toml: dynamics.x: 'sin' takes 1 argument, got 2 at column 3 in "2*sin(x, y)")m");
+  EXPECT_EQ(error_of("if(x, y)"),
+            R"m(m.toml: dynamics.x: 'if' takes 3 arguments, got 2 at column 1 in "if(x, y)")m");
+  EXPECT_EQ(error_of("x + u"),
+            R"m(m.toml: dynamics.x: control 'u' is not allowed in a test at column 5 in "x + u")m");
+  EXPECT_EQ(error_of("x(2)"),
+            R"m(m.toml: dynamics.x: 'x' is not a function at column 1 in "x(2)")m");
+  EXPECT_EQ(error_of("pi(2)"),
+            R"m(m.toml: dynamics.x: 'pi' is not a function at column 1 in "pi(2)")m");
+  EXPECT_EQ(error_of("2*sin"),
+            R"m(m.toml: dynamics.x: 'sin' is a function: write sin(...) at column 3 in "2*sin")m");
+}
+
+TEST(Checker, ErrorsInsideDefinitionsNameTheirUse) {
+  const TestScope scope(std::map<std::string, std::string>{{"a", "x + w"}});
+  EXPECT_EQ(
+      error_of("2*a", scope),
+      R"m(m.toml: definitions.a: unknown name 'w' (definition 'a' is used in dynamics.x) at column 5 in "x + w")m");
+}
+
+TEST(Checker, CyclesAreNamed) {
+  const TestScope scope({{"a", "b + 1"}, {"b", "2*c"}, {"c", "a - x"}, {"s", "s*2"}});
+  EXPECT_EQ(
+      error_of("x + a", scope),
+      R"m(m.toml: definitions.c: cyclic definition: a -> b -> c -> a (definition 'c' is used in dynamics.x) at column 1 in "a - x")m");
+  EXPECT_EQ(
+      error_of("s", scope),
+      R"m(m.toml: definitions.s: cyclic definition: s -> s (definition 's' is used in dynamics.x) at column 1 in "s*2")m");
+}
+
+}  // namespace
