@@ -171,7 +171,11 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
     const auto extra = extra_points(name);
     grid.insert(grid.end(), extra.begin(), extra.end());
     std::sort(grid.begin(), grid.end());
-    grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+    // An extra point within rounding of a grid point (e.g. computed back from a time) would
+    // add a second, almost identical row: a degenerate constraint for the NLP.
+    grid.erase(
+        std::unique(grid.begin(), grid.end(), [](double l, double r) { return r - l <= 1e-12; }),
+        grid.end());
     return grid;
   };
   check_extra_points(problem, options);
