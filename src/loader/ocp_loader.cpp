@@ -280,10 +280,25 @@ class OcpLoader final : public EventRegistry {
               order);
         }
       }
+      tomp::ocp::Control control;
       try {
-        problem_.add_control(name, options);
+        control = problem_.add_control(name, options);
       } catch (const InvalidArgument& error) {
         fail(source_, key, error.what(), node);
+      }
+      const ocp::ControlDefinition& added =
+          problem_.controls()[static_cast<std::size_t>(control.index)];
+      const int count = control::num_values(added.grid, options.order);
+      if (!options.guess_values.empty() && static_cast<int>(options.guess_values.size()) != count) {
+        fail(source_,
+             join_key(key, "guess"),
+             fmt::format("{} values, expected {} ({} knots, {}: one per {})",
+                         options.guess_values.size(),
+                         count,
+                         added.grid.num_knots(),
+                         control::to_string(options.order),
+                         options.order == control::Interpolation::kConstant ? "interval" : "knot"),
+             entry.get("guess"));
       }
     }
   }

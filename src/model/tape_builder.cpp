@@ -188,7 +188,7 @@ ParseError TapeBuilder::error(const Expression& expression,
     return expression_error(
         expression,
         column,
-        fmt::format("{} (definition '{}' is used in {})", what, name, stack_.front()->key));
+        fmt::format("{} (in '{}', used by {})", what, name, stack_.front()->key));
   }
   return expression_error(expression, column, what);
 }

@@ -269,17 +269,17 @@ TEST(Checker, ErrorsInsideDefinitionsNameTheirUse) {
   const TestScope scope(std::map<std::string, std::string>{{"a", "x + w"}});
   EXPECT_EQ(
       error_of("2*a", scope),
-      R"m(m.toml: definitions.a: unknown name 'w' (definition 'a' is used in dynamics.x) at column 5 in "x + w")m");
+      R"m(m.toml: definitions.a: unknown name 'w' (in 'a', used by dynamics.x) at column 5 in "x + w")m");
 }
 
 TEST(Checker, CyclesAreNamed) {
   const TestScope scope({{"a", "b + 1"}, {"b", "2*c"}, {"c", "a - x"}, {"s", "s*2"}});
   EXPECT_EQ(
       error_of("x + a", scope),
-      R"m(m.toml: definitions.c: cyclic definition: a -> b -> c -> a (definition 'c' is used in dynamics.x) at column 1 in "a - x")m");
+      R"m(m.toml: definitions.c: cyclic definition: a -> b -> c -> a (in 'c', used by dynamics.x) at column 1 in "a - x")m");
   EXPECT_EQ(
       error_of("s", scope),
-      R"m(m.toml: definitions.s: cyclic definition: s -> s (definition 's' is used in dynamics.x) at column 1 in "s*2")m");
+      R"m(m.toml: definitions.s: cyclic definition: s -> s (in 's', used by dynamics.x) at column 1 in "s*2")m");
 }
 
 }  // namespace

@@ -127,7 +127,8 @@ class TapeBuilder {
   Value apply(Op op, Value a, Value b = {}, Value c = {}, double imm = 0.0);
 
   /// The ParseError for `what` at `column` of `expression`; when the error arises inside a
-  /// definition used by another expression, the message adds where it is used.
+  /// definition used by another expression, the message adds where it is used:
+  /// `... (in 'speed', used by dynamics.x) at column ...`.
   ParseError error(const Expression& expression, int column, std::string_view what) const;
 
   /// The finished tape (dead code removed). The builder is left empty.
