@@ -53,6 +53,33 @@ TEST(SolveFile, Hs65ReachesItsOptimum) {
   EXPECT_NEAR(summary.x(2), 4.620417, 1e-5);
 }
 
+TEST(SolveFile, EveryExampleFileSolvesToItsReference) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(TOMP_SOURCE_DIR) / "examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const auto loaded = load_problem_file(entry.path());
+    ASSERT_TRUE(loaded.reference.has_value());
+    double objective = 0.0;
+    bool converged = false;
+    if (loaded.is_ocp()) {
+      const auto& file = std::get<tomp::loader::OcpFile>(loaded.content);
+      const auto solution = tomp::ocp::solve(file.problem, file.options);
+      objective = solution.objective;
+      converged = solution.converged();
+    } else {
+      const auto& file = std::get<tomp::loader::NlpFile>(loaded.content);
+      const auto summary = tomp::nlp::minimize(file.problem, file.guess, file.options);
+      objective = file.maximize ? -summary.objective : summary.objective;
+      converged = summary.converged();
+    }
+    EXPECT_TRUE(converged);
+    EXPECT_NEAR(objective, loaded.reference->objective, loaded.reference->tolerance);
+    ++count;
+  }
+  EXPECT_GE(count, 6);
+}
+
 TEST(SolveFile, EveryBenchmarkFileLoads) {
   int count = 0;
   for (const char* dir : {"", "robustness"}) {
