@@ -11,6 +11,8 @@ foreach(source IN LISTS bench_sources)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE tomp fmt::fmt benchmark::benchmark tomp_warnings)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
+  # Benchmarks that read problem files (model_tape) find examples/ through it.
+  target_compile_definitions(${name} PRIVATE TOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NLopt_FOUND)
     target_link_libraries(${name} PRIVATE NLopt::nlopt)
     target_compile_definitions(${name} PRIVATE TOMP_HAVE_NLOPT=1)

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: Apache-2.0
+// The cost of problem files: the brachistochrone's right-hand side compiled from
+// examples/brachistochrone.toml (an expression tape) against the same model as a C++ lambda
+// (examples/brachistochrone.hpp), both called through the registered ocp::ModelFunction the
+// solver uses, on double and on the gradient dual number (16 directions); then the whole
+// constrained brachistochrone solve from the file against the one from C++. Medians of
+// alternating repetitions. Goals: tape within 3x of C++ on double and 2x on duals; the
+// file-based solve within 1.5x.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <tomp/loader/problem_file.hpp>
+#include <vector>
+
+#include "examples/brachistochrone.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using tomp::ocp::GradientDual;
+using tomp::ocp::Vector;
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+tomp::loader::OcpFile load(const char* name) {
+  const auto path = std::filesystem::path(TOMP_SOURCE_DIR) / "examples" / name;
+  auto file = tomp::loader::load_problem_file(path);
+  return std::get<tomp::loader::OcpFile>(std::move(file.content));
+}
+
+// Nanoseconds per call of the dynamics on scalar T, over `calls` calls with varying inputs.
+template <class T>
+double ns_per_call(const tomp::ocp::Problem& problem, int calls, double& sink) {
+  const auto& f = problem.dynamics().get<T>();
+  Vector<T> z(3), u(1), p(1), dz(3);
+  if constexpr (std::is_same_v<T, double>) {
+    z << 0.1, 0.2, 0.3;
+    u << 0.4;
+    p << 1.8;
+  } else {
+    for (int i = 0; i < 3; ++i) z[i] = T::variable(0.1 * (i + 1), i);
+    u[0] = T::variable(0.4, 3);
+    p[0] = T::variable(1.8, 4);
+  }
+  const auto start = Clock::now();
+  for (int k = 0; k < calls; ++k) {
+    u[0] += 1e-7;  // inputs change every call: nothing can be hoisted out of the loop
+    f(T(0.5), z, u, p, dz);
+    z[2] += 1e-9 * tomp::ad::value_of(dz[1]);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  sink += tomp::ad::value_of(z[2]);
+  return 1e9 * seconds / calls;
+}
+
+struct Ratio {
+  double file = 0.0;
+  double cpp = 0.0;
+  double ratio = 0.0;
+};
+
+template <class T>
+Ratio compare_rhs(const tomp::ocp::Problem& file,
+                  const tomp::ocp::Problem& cpp,
+                  int calls,
+                  int repetitions,
+                  double& sink) {
+  std::vector<double> a, b, r;
+  for (int i = 0; i < repetitions; ++i) {
+    a.push_back(ns_per_call<T>(file, calls, sink));
+    b.push_back(ns_per_call<T>(cpp, calls, sink));
+    r.push_back(a.back() / b.back());
+  }
+  return {median(a), median(b), median(r)};
+}
+
+double timed_solve(const tomp::ocp::Problem& problem,
+                   const tomp::ocp::SolveOptions& options,
+                   tomp::ocp::Solution& solution) {
+  const auto start = Clock::now();
+  solution = tomp::ocp::solve(problem, options);
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool smoke = argc > 1 && std::strcmp(argv[1], "--smoke") == 0;
+  const int calls = smoke ? 20000 : 2000000;
+  const int repetitions = smoke ? 3 : 11;
+  double sink = 0.0;
+
+  const auto unconstrained = load("brachistochrone.toml");
+  const auto cpp_unconstrained = tomp::examples::make_brachistochrone({.constrained = false});
+  fmt::print(
+      "Brachistochrone right-hand side through the registered model function ({} calls, "
+      "median of {} alternating repetitions)\n",
+      calls,
+      repetitions);
+  fmt::print("{:>22} {:>12} {:>12} {:>8} {:>6}\n", "scalar", "tape ns", "C++ ns", "ratio", "goal");
+  const Ratio on_double =
+      compare_rhs<double>(unconstrained.problem, cpp_unconstrained, calls, repetitions, sink);
+  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>6}\n",
+             "double",
+             on_double.file,
+             on_double.cpp,
+             on_double.ratio,
+             "3");
+  const Ratio on_dual = compare_rhs<GradientDual>(
+      unconstrained.problem, cpp_unconstrained, calls / 4, repetitions, sink);
+  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>6}\n",
+             "Dual<16>",
+             on_dual.file,
+             on_dual.cpp,
+             on_dual.ratio,
+             "2");
+
+  const auto constrained = load("brachistochrone-constrained.toml");
+  const auto cpp_constrained = tomp::examples::make_brachistochrone({.constrained = true});
+  const auto cpp_options = tomp::examples::brachistochrone_options();
+  std::vector<double> file_seconds, cpp_seconds, ratios;
+  tomp::ocp::Solution from_file, from_cpp;
+  const int solves = smoke ? 1 : 15;
+  for (int i = 0; i < solves; ++i) {
+    file_seconds.push_back(timed_solve(constrained.problem, constrained.options, from_file));
+    cpp_seconds.push_back(timed_solve(cpp_constrained, cpp_options, from_cpp));
+    ratios.push_back(file_seconds.back() / cpp_seconds.back());
+  }
+  fmt::print(
+      "\nConstrained brachistochrone solve (exact gradients, ODE tol 1e-8, NLP tol 1e-6), "
+      "median of {} alternating solves\n",
+      solves);
+  fmt::print("{:>10} {:>10} {:>12} {:>6} {:>10} {:>10}\n",
+             "source",
+             "status",
+             "tB",
+             "iter",
+             "rhs",
+             "ms/solve");
+  for (const auto& [name, s, seconds] : {std::tuple{"file", &from_file, &file_seconds},
+                                         std::tuple{"C++", &from_cpp, &cpp_seconds}}) {
+    fmt::print("{:>10} {:>10} {:>12.8f} {:>6} {:>10} {:>10.3f}\n",
+               name,
+               tomp::ocp::to_string(s->status),
+               s->objective,
+               s->iterations,
+               s->rhs_evaluations,
+               1e3 * median(*seconds));
+  }
+  const double solve_ratio = median(ratios);
+  fmt::print("file / C++ solve time: {:.2f} (goal 1.5)\n", solve_ratio);
+  fmt::print("(sink {:.3g})\n", sink);
+  const bool same = from_file.converged() && from_cpp.converged() &&
+                    std::abs(from_file.objective - from_cpp.objective) < 1e-8;
+  if (!same) {
+    fmt::print("ERROR: the file and the C++ model do not give the same solution\n");
+    return 1;
+  }
+  return 0;
+}
