@@ -362,7 +362,7 @@ void evaluate_constants(Source& source, Names& names, const toml::table* constan
   if (constants != nullptr) {
     for (const auto& [name, node] : ordered(*constants)) {
       const std::string key = join_key("constants", name);
-      names.declare(source, key, name, Role::kConstant, true, node);
+      names.declare(source, key, name, Role::kConstant, names.ocp, node);
       NameInfo& info = names.names.find(name)->second;
       std::string text;
       if (const auto* number = node->as_floating_point()) {

@@ -327,3 +327,34 @@ TEST(OcpFile, ExactGradientsMatchDifferences) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ProblemFile, TitleAndReference) {
+  const auto file = tomp::loader::parse_problem_file(std::string(kBase) + R"toml(
+[reference]
+objective = 1.5
+tolerance = 1e-3
+note = "by hand"
+)toml",
+                                                     "t.toml");
+  EXPECT_EQ(file.path, "t.toml");
+  EXPECT_EQ(file.title, "base");
+  ASSERT_TRUE(file.reference.has_value());
+  EXPECT_EQ(file.reference->objective, 1.5);
+  EXPECT_EQ(file.reference->tolerance, 1e-3);
+  EXPECT_EQ(file.reference->note, "by hand");
+  const auto without = tomp::loader::parse_problem_file(kBase, "t.toml");
+  EXPECT_FALSE(without.reference.has_value());
+}
+
+TEST(ProblemFile, BenchmarkReferencesAreRead) {
+  const auto file =
+      tomp::loader::load_problem_file(std::string(TOMP_TEST_DATA_DIR) + "/S1-bryson-denham.toml");
+  ASSERT_TRUE(file.reference.has_value());
+  EXPECT_EQ(file.reference->objective, 3.9999947);
+  EXPECT_EQ(file.reference->tolerance, 0.0001);
+  EXPECT_EQ(file.title, "S1: Bryson-Denham state-constrained double integrator, x <= l = 1/9");
+}
+
+}  // namespace

@@ -42,6 +42,24 @@ TEST(SolveFile, ConstrainedBrachistochroneMatchesTheCppModel) {
   expect_same_as_cpp("brachistochrone-constrained.toml", true, 1.7952);
 }
 
+TEST(SolveFile, ThreadsGiveTheSerialResult) {
+  // Compiled tapes evaluated from several threads at once (finite-difference runs in
+  // parallel) give exactly the serial result.
+  const auto loaded =
+      load_problem_file(example("brachistochrone-constrained.toml"),
+                        std::vector<tomp::loader::Override>{{"gradients", "forward"}});
+  const auto& file = std::get<tomp::loader::OcpFile>(loaded.content);
+  tomp::ocp::SolveOptions serial = file.options;
+  tomp::ocp::SolveOptions parallel = file.options;
+  parallel.threads = 4;
+  const auto a = tomp::ocp::solve(file.problem, serial);
+  const auto b = tomp::ocp::solve(file.problem, parallel);
+  ASSERT_TRUE(a.converged()) << a.message;
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.x, b.x);
+}
+
 TEST(SolveFile, Hs65ReachesItsOptimum) {
   const auto loaded = load_problem_file(example("hs65.toml"));
   ASSERT_FALSE(loaded.is_ocp());
