@@ -136,7 +136,11 @@ class Parser {
     token_.kind = Token::Kind::kNumber;
     token_.text = literal;
     // from_chars: independent of the C locale (a decimal comma would break strtod).
-    std::from_chars(literal.data(), literal.data() + literal.size(), token_.number);
+    const auto [end, error] =
+        std::from_chars(literal.data(), literal.data() + literal.size(), token_.number);
+    if (error != std::errc() || end != literal.data() + literal.size()) {
+      fail(static_cast<int>(start) + 1, fmt::format("number '{}' is out of range", literal));
+    }
     if (pos_ < text_.size() && (is_name_char(text_[pos_]) || text_[pos_] == '.')) {
       fail(static_cast<int>(pos_) + 1,
            fmt::format("missing operator before '{}'", text_.substr(pos_, 1)));

@@ -124,6 +124,11 @@ TEST(Parser, ErrorMessages) {
             R"m(brach.toml: dynamics.x: unexpected character '.' at column 1 in ". 5")m");
 }
 
+TEST(Parser, NumbersOutOfRange) {
+  EXPECT_EQ(error_of("2*1e400"),
+            R"m(brach.toml: dynamics.x: number '1e400' is out of range at column 3 in "2*1e400")m");
+}
+
 TEST(Parser, MessageWithoutFileName) {
   try {
     parse_expression("x +", "", "f");
