@@ -3,7 +3,13 @@
 // the problem through the public API of ocp or nlp.
 #pragma once
 
-#include "file_reader.hpp"
+#include <limits>
+#include <optional>
+
+#include "constants.hpp"
+#include "file_scope.hpp"
+#include "options.hpp"
+#include "toml_access.hpp"
 
 namespace tomp::loader::detail {
 

@@ -11,7 +11,7 @@
 #include <functional>
 #include <limits>
 
-#include "file_reader.hpp"
+#include "options.hpp"
 #include "tomp/ode/methods.hpp"
 
 namespace tomp::loader {

@@ -7,7 +7,7 @@
 
 #include <memory>
 
-#include "file_reader.hpp"
+#include "file_scope.hpp"
 #include "tomp/model/tape.hpp"
 #include "tomp/ocp/model_functions.hpp"
 

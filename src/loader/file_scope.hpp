@@ -1,60 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
-// Private helpers of the loader: the TOML access with precise messages (keys in file
-// order, unknown keys, types), the names declared by a file, the expression scopes of each
-// context of a problem file, and the constants.
+// The names a problem file declares and the expression scope of each context of a file
+// (what a name means in the dynamics, the Mayer term, a boundary condition, ...).
 #pragma once
 
 #include <toml++/toml.h>
 
-#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "tomp/error.hpp"
-#include "tomp/loader/problem_file.hpp"
+#include "toml_access.hpp"
 #include "tomp/model/expression.hpp"
+#include "tomp/model/tape.hpp"
 #include "tomp/model/tape_builder.hpp"
 
 namespace tomp::loader::detail {
-
-/// The file being read: its name (for messages) and the overrides.
-struct Source {
-  std::string file;
-  std::span<const Override> overrides;
-  std::vector<bool> override_used;
-};
-
-/// Throws ParseError "<file>: <key>: <message>" (line from node when given).
-[[noreturn]] void fail(const Source& source,
-                       std::string_view key,
-                       std::string_view message,
-                       const toml::node* node = nullptr);
-
-/// The entries of a table in the order they appear in the file.
-std::vector<std::pair<std::string, const toml::node*>> ordered(const toml::table& table);
-
-/// Fails for the first key of `table` not in `allowed` ("unknown key 'x'").
-void check_keys(const Source& source,
-                std::string_view key,
-                const toml::table& table,
-                std::initializer_list<std::string_view> allowed);
-
-/// The table at `key` of `parent`, or nullptr; fails when it is not a table.
-const toml::table* table_at(const Source& source,
-                            const toml::table& parent,
-                            std::string_view name,
-                            std::string_view key);
-
-/// A TOML type name for messages ("a string", "an integer", ...).
-std::string type_name(const toml::node& node);
-
-/// "a.b" (or "b" when prefix is empty).
-std::string join_key(std::string_view prefix, std::string_view name);
 
 /// What a declared name is.
 enum class Role { kConstant, kVariable, kState, kControl, kParameter, kDefinition };
@@ -165,40 +128,8 @@ class FileScope : public model::Scope {
   EventRegistry* events_;
 };
 
-/// Parses the expression of a TOML string value at `key`.
-const model::Expression* parse_kept(Source& source,
-                                    Names& names,
-                                    std::string_view text,
-                                    std::string_view key);
-
-/// Evaluates every constant of [constants] (with overrides), in dependency order.
-void evaluate_constants(Source& source, Names& names, const toml::table* constants);
-
-/// A number field: a TOML number, or a string holding an expression of constants.
-double read_number(Source& source, Names& names, const toml::node& node, std::string_view key);
-
-/// An integer field.
-long read_integer(const Source& source, const toml::node& node, std::string_view key);
-
-/// A string field.
-std::string read_string(const Source& source, const toml::node& node, std::string_view key);
-
-/// The value of a constant expression (fails when it is not constant).
-double constant_value(Source& source, Names& names, const model::Expression& expression);
-
 /// Compiles `expression` in `scope` into a one-output tape.
 std::shared_ptr<const model::Tape> compile_one(const model::Expression& expression,
                                                const FileScope& scope);
-
-/// Reads the [options] table and the option overrides into the targets.
-struct OptionTargets {
-  ocp::SolveOptions* ocp = nullptr;
-  nlp::SlsqpOptions* nlp = nullptr;
-  bool* nlp_exact_gradients = nullptr;
-};
-void read_options(Source& source, const toml::table* options, OptionTargets targets);
-
-/// Wraps an InvalidArgument from the ocp/nlp API with the file name.
-[[noreturn]] void fail_invalid(const Source& source, const std::exception& error);
 
 }  // namespace tomp::loader::detail

@@ -1,112 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// TOML access, declared names, expression scopes and constants of the loader
-// (file_reader.hpp).
-#include "file_reader.hpp"
+// The declared names of a file and the expression scope of each context (file_scope.hpp).
+#include "file_scope.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 namespace tomp::loader::detail {
-
-void fail(const Source& source,
-          std::string_view key,
-          std::string_view message,
-          const toml::node* node) {
-  std::string text;
-  if (!source.file.empty()) text += fmt::format("{}: ", source.file);
-  if (!key.empty()) text += fmt::format("{}: ", key);
-  text += message;
-  SourceLocation location;
-  location.file = source.file;
-  location.key = std::string(key);
-  if (node != nullptr) {
-    location.line = static_cast<int>(node->source().begin.line);
-    location.column = static_cast<int>(node->source().begin.column);
-  }
-  throw ParseError(text, location);
-}
-
-void fail_invalid(const Source& source, const std::exception& error) {
-  throw InvalidArgument(source.file.empty() ? std::string(error.what())
-                                            : fmt::format("{}: {}", source.file, error.what()));
-}
-
-std::vector<std::pair<std::string, const toml::node*>> ordered(const toml::table& table) {
-  std::vector<std::pair<std::string, const toml::node*>> entries;
-  std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> order;
-  for (const auto& [key, node] : table) {
-    order.push_back({{key.source().begin.line, key.source().begin.column}, entries.size()});
-    entries.emplace_back(std::string(key.str()), &node);
-  }
-  std::stable_sort(
-      order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::pair<std::string, const toml::node*>> result;
-  result.reserve(entries.size());
-  for (const auto& entry : order) result.push_back(entries[entry.second]);
-  return result;
-}
-
-std::string join_key(std::string_view prefix, std::string_view name) {
-  if (prefix.empty()) return std::string(name);
-  return fmt::format("{}.{}", prefix, name);
-}
-
-void check_keys(const Source& source,
-                std::string_view key,
-                const toml::table& table,
-                std::initializer_list<std::string_view> allowed) {
-  for (const auto& [name, node] : ordered(table)) {
-    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-      std::string list;
-      for (const std::string_view a : allowed) {
-        list += list.empty() ? "" : ", ";
-        list += a;
-      }
-      fail(source,
-           key.empty() ? std::string_view(name) : key,
-           key.empty() ? fmt::format("unknown table or key (expected one of: {})", list)
-                       : fmt::format("unknown key '{}' (expected one of: {})", name, list),
-           node);
-    }
-  }
-}
-
-const toml::table* table_at(const Source& source,
-                            const toml::table& parent,
-                            std::string_view name,
-                            std::string_view key) {
-  const toml::node* node = parent.get(name);
-  if (node == nullptr) return nullptr;
-  const toml::table* table = node->as_table();
-  if (table == nullptr) {
-    fail(source, key, fmt::format("expected a table, got {}", type_name(*node)), node);
-  }
-  return table;
-}
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-    case toml::node_type::time:
-    case toml::node_type::date_time:
-      return "a date/time";
-    default:
-      return "nothing";
-  }
-}
 
 const char* role_name(Role role) {
   switch (role) {
@@ -330,100 +231,11 @@ std::optional<model::Value> FileScope::call(model::TapeBuilder& builder,
   return builder.input(layout.event_state(k, info->index));
 }
 
-// ---------------------------------------------------------------------------------------
-// Values
-
-const model::Expression* parse_kept(Source& source,
-                                    Names& names,
-                                    std::string_view text,
-                                    std::string_view key) {
-  return names.keep(model::parse_expression(text, source.file, key));
-}
-
 std::shared_ptr<const model::Tape> compile_one(const model::Expression& expression,
                                                const FileScope& scope) {
   model::TapeBuilder builder(scope.num_inputs());
   builder.add_output(builder.compile(expression, scope));
   return std::make_shared<const model::Tape>(builder.finish());
-}
-
-double constant_value(Source& /*source*/, Names& names, const model::Expression& expression) {
-  const FileScope scope(names, Context::kConstant, "a constant expression");
-  model::TapeBuilder builder(0);
-  const model::Value value = builder.compile(expression, scope);
-  if (!value.constant) {
-    throw model::expression_error(expression, 1, "internal error: not a constant");
-  }
-  return value.number;
-}
-
-void evaluate_constants(Source& source, Names& names, const toml::table* constants) {
-  std::vector<std::string> order;
-  if (constants != nullptr) {
-    for (const auto& [name, node] : ordered(*constants)) {
-      const std::string key = join_key("constants", name);
-      names.declare(source, key, name, Role::kConstant, names.ocp, node);
-      NameInfo& info = names.names.find(name)->second;
-      std::string text;
-      if (const auto* number = node->as_floating_point()) {
-        info.value = number->get();
-        info.evaluated = true;
-      } else if (const auto* integer = node->as_integer()) {
-        info.value = static_cast<double>(integer->get());
-        info.evaluated = true;
-      } else if (const auto* string = node->as_string()) {
-        info.expression = parse_kept(source, names, string->get(), key);
-      } else {
-        fail(source,
-             key,
-             fmt::format("expected a number or an expression of constants, got {}",
-                         type_name(*node)),
-             node);
-      }
-      order.push_back(name);
-    }
-  }
-  // Overrides of constants replace the file's value (and are read as expressions of
-  // constants, so --set a=2*g works too).
-  for (std::size_t i = 0; i < source.overrides.size(); ++i) {
-    const Override& o = source.overrides[i];
-    const auto it = names.names.find(o.name);
-    if (it == names.names.end() || it->second.role != Role::kConstant) continue;
-    it->second.expression = parse_kept(source, names, o.value, fmt::format("--set {}", o.name));
-    it->second.evaluated = false;
-    source.override_used[i] = true;
-  }
-  // Constants that are expressions are compiled as definitions of each other: the builder
-  // folds them to numbers and reports cycles.
-  for (const std::string& name : order) {
-    NameInfo& info = names.names.find(name)->second;
-    if (info.evaluated) continue;
-    info.value = constant_value(source, names, *info.expression);
-    info.evaluated = true;
-  }
-}
-
-double read_number(Source& source, Names& names, const toml::node& node, std::string_view key) {
-  if (const auto* number = node.as_floating_point()) return number->get();
-  if (const auto* integer = node.as_integer()) return static_cast<double>(integer->get());
-  if (const auto* string = node.as_string()) {
-    const model::Expression* expression = parse_kept(source, names, string->get(), key);
-    return constant_value(source, names, *expression);
-  }
-  fail(source,
-       key,
-       fmt::format("expected a number or an expression of constants, got {}", type_name(node)),
-       &node);
-}
-
-long read_integer(const Source& source, const toml::node& node, std::string_view key) {
-  if (const auto* integer = node.as_integer()) return static_cast<long>(integer->get());
-  fail(source, key, fmt::format("expected an integer, got {}", type_name(node)), &node);
-}
-
-std::string read_string(const Source& source, const toml::node& node, std::string_view key) {
-  if (const auto* string = node.as_string()) return string->get();
-  fail(source, key, fmt::format("expected a string, got {}", type_name(node)), &node);
 }
 
 }  // namespace tomp::loader::detail
