@@ -471,8 +471,9 @@ Tape TapeBuilder::finish() {
     const NodeData& node = nodes_[i];
     const int n = num_operands(node.op);
     Instruction ins{.op = node.op, .out = 0, .a = operand(node.a), .b = 0, .c = 0, .imm = node.imm};
-    if (n >= 2) ins.b = operand(node.b);
-    if (n >= 3) ins.c = operand(node.c);
+    // Unused operand slots repeat a, a register that is always set.
+    ins.b = n >= 2 ? operand(node.b) : ins.a;
+    ins.c = n >= 3 ? operand(node.c) : ins.a;
     ins.out = next_register;
     reg[i] = next_register++;
     code.push_back(ins);

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tomp/ad/functions.hpp"
@@ -75,6 +76,7 @@ const char* to_string(Op op);
 int num_operands(Op op);
 
 /// One instruction: registers[out] = op(registers[a], registers[b], registers[c], imm).
+/// Operand slots an operation does not use repeat a.
 struct Instruction {
   Op op = Op::kAdd;
   std::int32_t out = 0;
@@ -179,6 +181,14 @@ std::vector<T>& work_registers(std::size_t size) {
   return registers;
 }
 
+/// The calling thread's register addresses for scalar type T.
+template <class T>
+std::vector<const T*>& work_pointers(std::size_t size) {
+  thread_local std::vector<const T*> pointers;
+  if (pointers.size() < size) pointers.resize(size);
+  return pointers;
+}
+
 }  // namespace detail
 
 /// A compiled program; see the header comment. Build one with TapeBuilder.
@@ -198,18 +208,36 @@ class Tape {
         outputs_(std::move(outputs)),
         num_registers_(num_registers) {}
 
-  /// Evaluates the program: `load(i)` returns input i (convertible to T) and is called once
-  /// for every input the program uses; writes num_outputs() values to out.
+  /// Evaluates the program: `load(i)` returns input i (convertible to T; a reference to a T
+  /// is read in place, without a copy) and is called once for every input the program uses;
+  /// writes num_outputs() values to out.
   template <class T, class Load>
   void evaluate(Load&& load, T* out) const {
-    std::vector<T>& work = detail::work_registers<T>(static_cast<std::size_t>(num_registers_));
-    T* r = work.data();
-    for (const int input : used_inputs_) r[input] = load(input);
-    for (const auto& [reg, value] : constants_) r[reg] = T(value);
-    for (const Instruction& ins : code_) {
-      r[ins.out] = apply<T>(ins.op, r[ins.a], r[ins.b], r[ins.c], ins.imm);
+    const auto size = static_cast<std::size_t>(num_registers_);
+    T* r = detail::work_registers<T>(size).data();
+    if constexpr (std::is_arithmetic_v<T> || !std::is_lvalue_reference_v<decltype(load(0))>) {
+      // Plain numbers are cheaper to copy into the registers than to reach through pointers.
+      for (const int input : used_inputs_) r[input] = load(input);
+      for (const auto& [reg, value] : constants_) r[reg] = T(value);
+      for (const Instruction& ins : code_) {
+        r[ins.out] = apply<T>(ins.op, r[ins.a], r[ins.b], r[ins.c], ins.imm);
+      }
+      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
+    } else {
+      // Dual numbers (17 or more doubles each) are read where they are: p[i] is the address
+      // of register i, the caller's variable for an input.
+      const T** p = detail::work_pointers<T>(size).data();
+      for (const int input : used_inputs_) p[input] = &load(input);
+      for (const auto& [reg, value] : constants_) {
+        r[reg] = T(value);
+        p[reg] = r + reg;
+      }
+      for (const Instruction& ins : code_) {
+        r[ins.out] = apply<T>(ins.op, *p[ins.a], *p[ins.b], *p[ins.c], ins.imm);
+        p[ins.out] = r + ins.out;
+      }
+      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = *p[outputs_[i]];
     }
-    for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
   }
 
   /// Number of inputs (the input registers).
