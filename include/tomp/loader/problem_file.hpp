@@ -24,7 +24,10 @@
 namespace tomp::loader {
 
 /// One `--set NAME=VALUE`: overrides a constant of the file or an option. The value is
-/// text and is read with the type the constant (a number) or the option expects.
+/// text and is read with the type the constant or the option expects: for a constant an
+/// expression of constants (a number, or e.g. "2*g"), for an option its type (a number, an
+/// integer, true/false, or the name of a choice). A name that is both a constant of the file
+/// and an option overrides the constant.
 struct Override {
   std::string name;
   std::string value;
@@ -37,7 +40,9 @@ struct Reference {
   std::string note;        ///< free text
 };
 
-/// A static NLP file, ready for nlp::minimize (problem.gradients is exact).
+/// A static NLP file, ready for nlp::minimize: problem.gradients is exact (dual numbers,
+/// nlp::make_ad_problem), or empty with `gradients = "forward"` / `"central"` so that
+/// minimize() uses differences (options.central_differences set accordingly).
 struct NlpFile {
   nlp::NlpProblem problem;                  ///< f is the objective as minimized (−f for maximize)
   Eigen::VectorXd guess;                    ///< one entry per variable, in file order
