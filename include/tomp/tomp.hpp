@@ -7,6 +7,8 @@
 #include "tomp/control.hpp"
 #include "tomp/error.hpp"
 #include "tomp/linalg.hpp"
+#include "tomp/loader.hpp"
+#include "tomp/model.hpp"
 #include "tomp/nlp.hpp"
 #include "tomp/ocp.hpp"
 #include "tomp/ode.hpp"
