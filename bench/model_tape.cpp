@@ -3,9 +3,9 @@
 // examples/brachistochrone.toml (an expression tape) against the same model as a C++ lambda
 // (examples/brachistochrone.hpp), both called through the registered ocp::ModelFunction the
 // solver uses, on double and on the gradient dual number (16 directions); then the whole
-// constrained brachistochrone solve from the file against the one from C++. Medians of
-// alternating repetitions. Goals: tape within 3x of C++ on double and 2x on duals; the
-// file-based solve within 1.5x.
+// constrained brachistochrone solve from the file against the one from C++. Medians and
+// minima of alternating repetitions (on a loaded machine the minima are the stable figure).
+// Goals: tape within 3x of C++ on double and 2x on duals; the file-based solve within 1.5x.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -26,6 +26,12 @@ using tomp::ocp::Vector;
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
+}
+
+// On a shared machine other work only adds time: the fastest repetition is the least
+// disturbed, so the tables give the minimum beside the median.
+double minimum(const std::vector<double>& values) {
+  return *std::min_element(values.begin(), values.end());
 }
 
 tomp::loader::OcpFile load(const char* name) {
@@ -62,7 +68,8 @@ double ns_per_call(const tomp::ocp::Problem& problem, int calls, double& sink) {
 struct Ratio {
   double file = 0.0;
   double cpp = 0.0;
-  double ratio = 0.0;
+  double ratio = 0.0;      // median of the per-repetition ratios
+  double min_ratio = 0.0;  // ratio of the fastest repetitions
 };
 
 template <class T>
@@ -77,7 +84,7 @@ Ratio compare_rhs(const tomp::ocp::Problem& file,
     b.push_back(ns_per_call<T>(cpp, calls, sink));
     r.push_back(a.back() / b.back());
   }
-  return {median(a), median(b), median(r)};
+  return {median(a), median(b), median(r), minimum(a) / minimum(b)};
 }
 
 double timed_solve(const tomp::ocp::Problem& problem,
@@ -103,22 +110,30 @@ int main(int argc, char** argv) {
       "median of {} alternating repetitions)\n",
       calls,
       repetitions);
-  fmt::print("{:>22} {:>12} {:>12} {:>8} {:>6}\n", "scalar", "tape ns", "C++ ns", "ratio", "goal");
+  fmt::print("{:>22} {:>12} {:>12} {:>8} {:>10} {:>6}\n",
+             "scalar",
+             "tape ns",
+             "C++ ns",
+             "ratio",
+             "min ratio",
+             "goal");
   const Ratio on_double =
       compare_rhs<double>(unconstrained.problem, cpp_unconstrained, calls, repetitions, sink);
-  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>6}\n",
+  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>10.2f} {:>6}\n",
              "double",
              on_double.file,
              on_double.cpp,
              on_double.ratio,
+             on_double.min_ratio,
              "3");
   const Ratio on_dual = compare_rhs<GradientDual>(
       unconstrained.problem, cpp_unconstrained, calls / 4, repetitions, sink);
-  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>6}\n",
+  fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>10.2f} {:>6}\n",
              "Dual<16>",
              on_dual.file,
              on_dual.cpp,
              on_dual.ratio,
+             on_dual.min_ratio,
              "2");
 
   const auto constrained = load("brachistochrone-constrained.toml");
@@ -126,7 +141,7 @@ int main(int argc, char** argv) {
   const auto cpp_options = tomp::examples::brachistochrone_options();
   std::vector<double> file_seconds, cpp_seconds, ratios;
   tomp::ocp::Solution from_file, from_cpp;
-  const int solves = smoke ? 1 : 15;
+  const int solves = smoke ? 1 : 31;
   for (int i = 0; i < solves; ++i) {
     file_seconds.push_back(timed_solve(constrained.problem, constrained.options, from_file));
     cpp_seconds.push_back(timed_solve(cpp_constrained, cpp_options, from_cpp));
@@ -136,25 +151,29 @@ int main(int argc, char** argv) {
       "\nConstrained brachistochrone solve (exact gradients, ODE tol 1e-8, NLP tol 1e-6), "
       "median of {} alternating solves\n",
       solves);
-  fmt::print("{:>10} {:>10} {:>12} {:>6} {:>10} {:>10}\n",
+  fmt::print("{:>10} {:>10} {:>12} {:>6} {:>10} {:>10} {:>10}\n",
              "source",
              "status",
              "tB",
              "iter",
              "rhs",
-             "ms/solve");
+             "ms/solve",
+             "min ms");
   for (const auto& [name, s, seconds] : {std::tuple{"file", &from_file, &file_seconds},
                                          std::tuple{"C++", &from_cpp, &cpp_seconds}}) {
-    fmt::print("{:>10} {:>10} {:>12.8f} {:>6} {:>10} {:>10.3f}\n",
+    fmt::print("{:>10} {:>10} {:>12.8f} {:>6} {:>10} {:>10.3f} {:>10.3f}\n",
                name,
                tomp::ocp::to_string(s->status),
                s->objective,
                s->iterations,
                s->rhs_evaluations,
-               1e3 * median(*seconds));
+               1e3 * median(*seconds),
+               1e3 * minimum(*seconds));
   }
   const double solve_ratio = median(ratios);
-  fmt::print("file / C++ solve time: {:.2f} (goal 1.5)\n", solve_ratio);
+  fmt::print("file / C++ solve time: {:.2f} median of ratios, {:.2f} fastest solves (goal 1.5)\n",
+             solve_ratio,
+             minimum(file_seconds) / minimum(cpp_seconds));
   fmt::print("(sink {:.3g})\n", sink);
   const bool same = from_file.converged() && from_cpp.converged() &&
                     std::abs(from_file.objective - from_cpp.objective) < 1e-8;
