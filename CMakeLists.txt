@@ -17,6 +17,7 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)  # problem files (src/loader)
+find_package(nlohmann_json 3 REQUIRED)  # JSON result files (src/io), header-only
 
 configure_file(cmake/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/tomp/version.hpp" @ONLY)
 
@@ -33,7 +34,9 @@ target_include_directories(tomp
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tomp
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus $<BUILD_INTERFACE:tomp_warnings>)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus $<BUILD_INTERFACE:tomp_warnings>
+    # Header-only and used only inside src/io: not a dependency of the installed package.
+    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(tomp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(TOMP_BUILD_TESTS)

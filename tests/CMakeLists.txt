@@ -20,6 +20,9 @@ foreach(dir IN LISTS test_dirs)
   target_compile_definitions(${target} PRIVATE
     TOMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TOMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(module STREQUAL "io" OR module STREQUAL "cli")
+    target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)  # parse results back
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module})
 endforeach()
 

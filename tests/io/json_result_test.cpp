@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: Apache-2.0
+// The JSON result has every field of the contract (problem-format.md, "The JSON result"),
+// with the values of the Solution or SlsqpSummary it was written from.
+#include "tomp/io/json_result.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "tests/io/solved_brachistochrone.hpp"
+#include "tomp/version.hpp"
+
+namespace tomp::io {
+namespace {
+
+using nlohmann::json;
+
+TEST(OcpResultJson, HasEveryFieldOfTheContractInOrder) {
+  const auto& solved = testing::solved_brachistochrone();
+  ASSERT_TRUE(solved.solution.converged()) << solved.solution.message;
+  const auto text = ocp_result_json(solved.solution, {.title = "brachistochrone"});
+  const auto parsed = nlohmann::ordered_json::parse(text);
+  const std::vector<std::string> contract = {"tomp_version",
+                                             "title",
+                                             "kind",
+                                             "status",
+                                             "message",
+                                             "objective",
+                                             "iterations",
+                                             "evaluations",
+                                             "max_constraint_violation",
+                                             "solve_time_s",
+                                             "parameters",
+                                             "initial_states",
+                                             "controls_knots",
+                                             "trajectory"};
+  std::vector<std::string> keys;
+  for (const auto& item : parsed.items()) {
+    keys.push_back(item.key());
+  }
+  ASSERT_GE(keys.size(), contract.size());
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + contract.size()), contract);
+  EXPECT_EQ(parsed.count("reference"), 0u) << "no reference given, none written";
+}
+
+TEST(OcpResultJson, ValuesComeFromTheSolution) {
+  const auto& solution = testing::solved_brachistochrone().solution;
+  const auto parsed = json::parse(ocp_result_json(solution, {.title = "brach"}));
+  EXPECT_EQ(parsed["tomp_version"], kVersion);
+  EXPECT_EQ(parsed["title"], "brach");
+  EXPECT_EQ(parsed["kind"], "ocp");
+  EXPECT_EQ(parsed["status"], "converged");
+  EXPECT_EQ(parsed["message"], solution.message);
+  EXPECT_DOUBLE_EQ(parsed["objective"].get<double>(), solution.objective);
+  EXPECT_EQ(parsed["iterations"], solution.iterations);
+  EXPECT_EQ(parsed["evaluations"]["functions"], solution.function_evaluations);
+  EXPECT_EQ(parsed["evaluations"]["gradients"], solution.gradient_evaluations);
+  EXPECT_EQ(parsed["evaluations"]["rhs"], solution.rhs_evaluations);
+  EXPECT_GT(parsed["evaluations"]["rhs"].get<long>(), 0);
+  EXPECT_DOUBLE_EQ(parsed["max_constraint_violation"].get<double>(),
+                   solution.max_constraint_violation);
+  EXPECT_DOUBLE_EQ(parsed["solve_time_s"].get<double>(), solution.solve_seconds);
+  EXPECT_DOUBLE_EQ(parsed["parameters"]["tB"].get<double>(), solution.parameter("tB"));
+  EXPECT_TRUE(parsed["initial_states"].is_object());
+  EXPECT_TRUE(parsed["initial_states"].empty()) << "the brachistochrone has no free initial state";
+
+  const auto& theta = solution.controls.at(0);
+  const auto& knots = parsed["controls_knots"]["theta"];
+  EXPECT_EQ(knots["t"].get<std::vector<double>>(), theta.knot_times);
+  EXPECT_EQ(knots["value"].get<std::vector<double>>(), theta.values);
+  EXPECT_EQ(knots["t"].size(), 21u);
+
+  const auto& trajectory = parsed["trajectory"];
+  EXPECT_EQ(trajectory["t"].get<std::vector<double>>(), solution.trajectory.time);
+  for (const auto* name : {"x", "y", "v"}) {
+    ASSERT_TRUE(trajectory["states"].contains(name)) << name;
+    EXPECT_EQ(trajectory["states"][name].size(), solution.trajectory.time.size());
+  }
+  EXPECT_DOUBLE_EQ(trajectory["states"]["x"].back().get<double>(),
+                   solution.trajectory.states(0, solution.trajectory.states.cols() - 1));
+  EXPECT_EQ(trajectory["controls"]["theta"].size(), solution.trajectory.time.size());
+  EXPECT_TRUE(parsed["check"]["done"].get<bool>());
+  EXPECT_DOUBLE_EQ(parsed["check"]["objective_drift"].get<double>(),
+                   solution.check.objective_drift);
+}
+
+TEST(OcpResultJson, ReferenceIsCopiedWithItsComparison) {
+  const auto& solution = testing::solved_brachistochrone().solution;
+  ResultContext context{.title = "t", .reference = ReferenceValue{1.7952, 1e-3}};
+  const auto parsed = json::parse(ocp_result_json(solution, context));
+  EXPECT_DOUBLE_EQ(parsed["reference"]["objective"].get<double>(), 1.7952);
+  EXPECT_DOUBLE_EQ(parsed["reference"]["tolerance"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(parsed["reference"]["error"].get<double>(), solution.objective - 1.7952);
+  EXPECT_EQ(parsed["reference"]["verdict"], "within");
+
+  context.reference = ReferenceValue{1.5, 1e-3};  // the solve is worse than this
+  EXPECT_EQ(json::parse(ocp_result_json(solution, context))["reference"]["verdict"], "outside");
+}
+
+TEST(OcpResultJson, StatusOfAnUnconvergedSolveAndNaNAsNull) {
+  auto solution = testing::solved_brachistochrone().solution;
+  solution.status = ocp::SolveStatus::kIterationLimit;
+  solution.objective = std::nan("");
+  const auto parsed = json::parse(ocp_result_json(solution, {}));
+  EXPECT_EQ(parsed["status"], "iteration_limit");
+  EXPECT_TRUE(parsed["objective"].is_null());
+}
+
+nlp::SlsqpSummary nlp_summary() {
+  nlp::SlsqpSummary summary;
+  summary.status = nlp::SlsqpStatus::kConverged;
+  summary.message = "ok";
+  summary.iterations = 7;
+  summary.function_evaluations = 9;
+  summary.gradient_evaluations = 8;
+  summary.finite_difference_evaluations = 2;
+  summary.objective = -0.5;  // as minimized
+  summary.max_constraint_violation = 1e-12;
+  summary.kkt_measure = 1e-9;
+  summary.wall_seconds = 0.001;
+  summary.x = Eigen::Vector2d(1.0, 2.0);
+  summary.multipliers = Eigen::VectorXd::Constant(1, 0.25);
+  return summary;
+}
+
+TEST(NlpResultJson, VariablesByNameAndTheObjectiveAsStated) {
+  const std::vector<std::string> names = {"x1", "x2"};
+  const auto parsed = json::parse(
+      nlp_result_json(nlp_summary(),
+                      names,
+                      {.title = "max", .maximize = true, .reference = ReferenceValue{0.5, 1e-6}}));
+  EXPECT_EQ(parsed["kind"], "nlp");
+  EXPECT_EQ(parsed["status"], "converged");
+  EXPECT_DOUBLE_EQ(parsed["objective"].get<double>(), 0.5) << "maximize: the maximum itself";
+  EXPECT_EQ(parsed["iterations"], 7);
+  EXPECT_EQ(parsed["evaluations"]["functions"], 11);
+  EXPECT_EQ(parsed["evaluations"]["gradients"], 8);
+  EXPECT_EQ(parsed["evaluations"]["rhs"], 0);
+  EXPECT_DOUBLE_EQ(parsed["variables"]["x1"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(parsed["variables"]["x2"].get<double>(), 2.0);
+  EXPECT_EQ(parsed["reference"]["verdict"], "within");
+  EXPECT_EQ(parsed.count("trajectory"), 0u);
+}
+
+TEST(NlpResultJson, StatusNamesAreTheContractsAndNamesMustMatch) {
+  auto summary = nlp_summary();
+  summary.status = nlp::SlsqpStatus::kSingularHessian;
+  const std::vector<std::string> names = {"a", "b"};
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "line_search_failed");
+  summary.status = nlp::SlsqpStatus::kNonFiniteStart;
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "numerical_error");
+  const std::vector<std::string> one = {"a"};
+  EXPECT_THROW(nlp_result_json(summary, one, {}), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace tomp::io
