@@ -38,6 +38,23 @@ std::string gnuplot_string(std::string_view text) {
   return out;
 }
 
+/// A double-quoted gnuplot string, where "\n" breaks the line (used for the title).
+std::string gnuplot_lines(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+    } else {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+      }
+      out += c;
+    }
+  }
+  out += '"';
+  return out;
+}
+
 /// A single-quoted shell word.
 std::string shell_quoted(std::string_view text) {
   std::string out = "'";
@@ -124,7 +141,7 @@ std::string panel_plot(const Panel& panel, bool with_marks) {
                               panel.steps ? "steps" : "lines",
                               kCurveColour));
   if (panel.is_control) {
-    items.push_back(fmt::format("{} using 1:2 with points pt 7 ps 0.6 lc rgb '{}' title 'knots'",
+    items.push_back(fmt::format("{} using 1:2 with points pt 7 ps 0.6 lc rgb '{}' notitle",
                                 panel.knots_block,
                                 kKnotColour));
   } else if (with_marks) {
@@ -133,14 +150,10 @@ std::string panel_plot(const Panel& panel, bool with_marks) {
                     panel.column,
                     kCurveColour));
   }
-  bool bound_titled = false;
   for (const double bound : {panel.lower, panel.upper}) {
     if (drawn(bound, panel)) {
-      items.push_back(fmt::format("{} with lines dt 2 lw 1.5 lc rgb '{}' {}",
-                                  data_number(bound),
-                                  kBoundColour,
-                                  bound_titled ? "notitle" : "title 'bound'"));
-      bound_titled = true;
+      items.push_back(fmt::format(
+          "{} with lines dt 2 lw 1.5 lc rgb '{}' notitle", data_number(bound), kBoundColour));
     }
   }
   out += "plot ";
@@ -282,9 +295,13 @@ std::string gnuplot_script(const ocp::Solution& solution,
     out += "EOD\n";
   }
 
-  out += fmt::format(
-      "set multiplot layout {},{} title {}\n", rows, columns, gnuplot_string(options.title));
-  out += "set grid\nset key top right opaque\nset xlabel 't'\n";
+  // No keys (they would cover the curves); the title says what the marks mean.
+  const std::string legend = "dots: values at the control knots; dashed: bounds";
+  out += fmt::format("set multiplot layout {},{} title {}\n",
+                     rows,
+                     columns,
+                     gnuplot_lines(options.title.empty() ? legend : options.title + "\n" + legend));
+  out += "set grid\nunset key\nset xlabel 't'\n";
   out += fmt::format("set xrange [{}:{}]\n",
                      data_number(trajectory.time.front()),
                      data_number(trajectory.time.back()));

@@ -30,7 +30,9 @@ TEST(GnuplotScript, OnePanelPerVariableWithKnotsAndData) {
       gnuplot_script(solved.solution, solved.problem, {.title = "brach", .output = "out.svg"});
   EXPECT_NE(script.find("set terminal svg"), std::string::npos);
   EXPECT_NE(script.find("set output 'out.svg'"), std::string::npos);
-  EXPECT_NE(script.find("set multiplot layout 2,2 title 'brach'"), std::string::npos);
+  EXPECT_NE(script.find("set multiplot layout 2,2 title \"brach\\ndots: values at the control "
+                        "knots; dashed: bounds\"\n"),
+            std::string::npos);
   EXPECT_EQ(count(script, "\nplot "), 4) << "x, y, v, theta";
   for (const auto* name : {"'x'", "'y'", "'v'", "'theta"}) {
     EXPECT_NE(script.find("set title " + std::string(name)), std::string::npos) << name;
@@ -45,7 +47,7 @@ TEST(GnuplotScript, OnePanelPerVariableWithKnotsAndData) {
       << "the opening line, the header comment and one line per point";
   // θ's bounds ±2π lie far beyond its values: named in the title, not drawn.
   EXPECT_NE(script.find("-6.28319 <= theta <= 6.28319"), std::string::npos);
-  EXPECT_EQ(count(script, "title 'bound'"), 0);
+  EXPECT_EQ(count(script, " with lines dt 2"), 0);
 }
 
 TEST(GnuplotScript, NearBoundsAreDrawnAndConstantControlsAsSteps) {
@@ -70,7 +72,7 @@ TEST(GnuplotScript, NearBoundsAreDrawnAndConstantControlsAsSteps) {
   EXPECT_NE(script.find("set multiplot layout 2,2"), std::string::npos);
   EXPECT_NE(script.find("0.6 with lines dt 2"), std::string::npos) << "y <= 0.6 drawn";
   EXPECT_NE(script.find("with steps"), std::string::npos) << "piecewise-constant θ";
-  EXPECT_EQ(count(script, "title 'bound'"), 2) << "y's and one of θ's bound lines titled";
+  EXPECT_EQ(count(script, " with lines dt 2"), 3) << "y's upper bound and both of θ's";
 }
 
 TEST(GnuplotScript, RejectsASolutionOfAnotherProblem) {
