@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: Apache-2.0
+// `tomp solve`: every check that can fail on the user's input happens before the solve (so an
+// input error writes nothing); a solve that ran always gets its result files, whatever its
+// status.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "load.hpp"
+#include "run.hpp"
+#include "tomp/io/atomic_file.hpp"
+#include "tomp/io/csv_trajectory.hpp"
+#include "tomp/io/json_result.hpp"
+#include "tomp/io/plot.hpp"
+
+namespace tomp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// An output file can be written when its folder exists and the name is not a folder.
+void check_output(const std::string& option, const std::string& path) {
+  if (path.empty()) {
+    return;
+  }
+  const fs::path target(path);
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(folder)) {
+    throw UsageError(
+        fmt::format("{} {}: the folder '{}' does not exist", option, path, folder.string()));
+  }
+  if (fs::is_directory(target)) {
+    throw UsageError(fmt::format("{} {}: is a folder", option, path));
+  }
+}
+
+}  // namespace
+
+ExitStatus solve_command(const SolveArguments& arguments) {
+  check_output("--json", arguments.json);
+  check_output("--csv", arguments.csv);
+  check_output("--plot", arguments.plot);
+  io::PlotFormat plot_format = io::PlotFormat::kSvg;
+  if (!arguments.plot.empty()) {
+    plot_format = io::plot_format_of(arguments.plot);
+    if (!io::find_gnuplot()) {
+      throw UsageError(
+          fmt::format("--plot {}: gnuplot not found on PATH (install gnuplot-nox, see "
+                      "scripts/install-deps.sh, or leave out --plot)",
+                      arguments.plot));
+    }
+  }
+
+  const auto file = load(arguments.file, arguments.settings);
+  if (!file.is_ocp() && (!arguments.csv.empty() || !arguments.plot.empty())) {
+    throw UsageError(fmt::format("{}: a static NLP has no trajectory for {}",
+                                 arguments.file,
+                                 arguments.csv.empty() ? "--plot" : "--csv"));
+  }
+
+  const auto result = run(file, arguments.quiet ? nullptr : &std::cerr);
+  std::cout << summary_of(file, result) << std::flush;
+
+  // The solve ran: from here on a failure is not the input's fault.
+  try {
+    const auto context = context_of(file);
+    if (!arguments.json.empty()) {
+      const auto text =
+          file.is_ocp()
+              ? io::ocp_result_json(std::get<ocp::Solution>(result.result), context)
+              : io::nlp_result_json(std::get<nlp::SlsqpSummary>(result.result),
+                                    std::get<loader::NlpFile>(file.content).variable_names,
+                                    context);
+      io::write_file_atomically(arguments.json, text);
+    }
+    if (!arguments.csv.empty()) {
+      io::write_file_atomically(
+          arguments.csv, io::trajectory_csv(std::get<ocp::Solution>(result.result).trajectory));
+    }
+    if (!arguments.plot.empty()) {
+      io::render_plot(std::get<ocp::Solution>(result.result),
+                      std::get<loader::OcpFile>(file.content).problem,
+                      {.title = file.title.empty() ? arguments.file : file.title,
+                       .output = arguments.plot,
+                       .format = plot_format});
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tomp: error: " << e.what() << "\n";
+    return ExitStatus::kInternalError;
+  }
+  for (const auto& [option, path] :
+       {std::pair{"json", arguments.json}, {"csv", arguments.csv}, {"plot", arguments.plot}}) {
+    if (!path.empty()) {
+      std::cout << fmt::format("{:<26}{}\n", std::string(option) + " written:", path);
+    }
+  }
+  return result.converged() ? ExitStatus::kConverged : ExitStatus::kNotConverged;
+}
+
+}  // namespace tomp::cli
