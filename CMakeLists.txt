@@ -34,9 +34,12 @@ target_include_directories(tomp
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tomp
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus $<BUILD_INTERFACE:tomp_warnings>
-    # Header-only and used only inside src/io: not a dependency of the installed package.
-    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
+# Warnings and the header-only nlohmann-json (src/io only) as private compile settings, not as
+# linked targets: the build-tree export (below) would otherwise carry them as link dependencies.
+target_compile_options(tomp PRIVATE $<TARGET_PROPERTY:tomp_warnings,INTERFACE_COMPILE_OPTIONS>)
+target_include_directories(tomp SYSTEM PRIVATE
+  $<TARGET_PROPERTY:nlohmann_json::nlohmann_json,INTERFACE_INCLUDE_DIRECTORIES>)
 set_target_properties(tomp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(TOMP_BUILD_TESTS)
@@ -75,3 +78,21 @@ install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/tompConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/tompConfigVersion.cmake"
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tomp)
+# The same package from the build tree: CMAKE_PREFIX_PATH=build/release finds tompConfig.cmake
+# here, beside a targets file that points into the source and build folders.
+export(EXPORT tompTargets NAMESPACE tomp:: FILE "${CMAKE_CURRENT_BINARY_DIR}/tompTargets.cmake")
+
+# pkg-config: tomp.pc, relocatable (the prefix is found from the .pc file's own place, so
+# `cmake --install --prefix DIR` works for any DIR). A static libtomp needs fmt and toml++ at
+# link time, so they are plain requirements then; a shared one hides them (Requires.private).
+file(RELATIVE_PATH TOMP_PC_PREFIX_FROM_PCFILEDIR "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" TOMP_PC_PREFIX_FROM_PCFILEDIR "${TOMP_PC_PREFIX_FROM_PCFILEDIR}")
+if(BUILD_SHARED_LIBS)
+  set(TOMP_PC_REQUIRES "eigen3 >= 3.4")
+  set(TOMP_PC_REQUIRES_PRIVATE "fmt tomlplusplus")
+else()
+  set(TOMP_PC_REQUIRES "eigen3 >= 3.4, fmt, tomlplusplus")
+  set(TOMP_PC_REQUIRES_PRIVATE "")
+endif()
+configure_file(cmake/tomp.pc.in "${CMAKE_CURRENT_BINARY_DIR}/tomp.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/tomp.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -26,7 +26,7 @@ foreach(dir IN LISTS test_dirs)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${module})
 endforeach()
 
-# A user project builds against the installed package (find_package(tomp)).
+# A user project builds against tomp from the build tree, the installed package and pkg-config.
 # Not under sanitizers: the consumer is built with plain flags.
 if(NOT TOMP_SANITIZE)
   add_test(NAME consumer.find_package
@@ -34,6 +34,7 @@ if(NOT TOMP_SANITIZE)
       -DTOMP_BINARY_DIR=${PROJECT_BINARY_DIR}
       -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)
 endif()
