@@ -301,7 +301,8 @@ std::string gnuplot_script(const ocp::Solution& solution,
                      rows,
                      columns,
                      gnuplot_lines(options.title.empty() ? legend : options.title + "\n" + legend));
-  out += "set grid\nunset key\nset xlabel 't'\n";
+  // A margin above and below, so that a bound at the extreme value is not hidden by the frame.
+  out += "set grid\nunset key\nset xlabel 't'\nset offsets graph 0, 0, 0.06, 0.06\n";
   out += fmt::format("set xrange [{}:{}]\n",
                      data_number(trajectory.time.front()),
                      data_number(trajectory.time.back()));
