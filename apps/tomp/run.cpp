@@ -109,7 +109,7 @@ std::string nlp_report(const loader::NlpFile& file, const nlp::SlsqpSummary& s, 
   out += fmt::format("max constraint violation: {:.3e}\n", s.max_constraint_violation);
   out += fmt::format("KKT measure:              {:.3e}\n", s.kkt_measure);
   for (std::size_t i = 0; i < file.variable_names.size(); ++i) {
-    out += fmt::format("variable {:<15} {:.12g}\n",
+    out += fmt::format("variable {:<17}{:.12g}\n",
                        file.variable_names[i] + ":",
                        s.x[static_cast<Eigen::Index>(i)]);
   }
