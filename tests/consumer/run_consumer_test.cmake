@@ -4,7 +4,7 @@
 #   1. find_package(tomp) from the build tree (CMAKE_PREFIX_PATH = the build folder);
 #   2. find_package(tomp) from an installed package (cmake --install into a scratch prefix);
 #   3. pkg-config --cflags --libs tomp from the same installed package.
-# The installed `tomp` binary must run too (when the command-line tool was built).
+# The installed `tomp` binary must run and solve a problem file too (when it was built).
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 
@@ -56,4 +56,7 @@ message(STATUS "consumer (pkg-config) printed: ${last_output}")
 if(EXISTS "${prefix}/bin/tomp")
   run_checked("installed tomp --version" "${prefix}/bin/tomp" --version)
   message(STATUS "installed tomp --version: ${last_output}")
+  run_checked("installed tomp solve"
+    "${prefix}/bin/tomp" solve "${CONSUMER_SOURCE_DIR}/../../examples/brachistochrone.toml" --quiet)
+  message(STATUS "installed tomp solve printed: ${last_output}")
 endif()
