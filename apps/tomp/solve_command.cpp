@@ -36,6 +36,24 @@ void check_output(const std::string& option, const std::string& path) {
   }
 }
 
+/// The trajectory, or for a solve that returned none (it failed at its start) an empty one with
+/// the problem's names, so that the CSV still has its header line.
+ocp::Trajectory with_names(const ocp::Trajectory& trajectory, const ocp::Problem& problem) {
+  if (!trajectory.time.empty()) {
+    return trajectory;
+  }
+  ocp::Trajectory empty;
+  for (const auto& state : problem.states()) {
+    empty.state_names.push_back(state.name);
+  }
+  for (const auto& control : problem.controls()) {
+    empty.control_names.push_back(control.name);
+  }
+  empty.states.resize(static_cast<Eigen::Index>(empty.state_names.size()), 0);
+  empty.controls.resize(static_cast<Eigen::Index>(empty.control_names.size()), 0);
+  return empty;
+}
+
 }  // namespace
 
 ExitStatus solve_command(const SolveArguments& arguments) {
@@ -77,9 +95,18 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     }
     if (!arguments.csv.empty()) {
       io::write_file_atomically(
-          arguments.csv, io::trajectory_csv(std::get<ocp::Solution>(result.result).trajectory));
+          arguments.csv,
+          io::trajectory_csv(with_names(std::get<ocp::Solution>(result.result).trajectory,
+                                        std::get<loader::OcpFile>(file.content).problem)));
     }
-    if (!arguments.plot.empty()) {
+    const bool has_trajectory =
+        file.is_ocp() && std::get<ocp::Solution>(result.result).trajectory.time.size() >= 2;
+    if (!arguments.plot.empty() && !has_trajectory) {
+      // A solve that failed at its start has no trajectory: the status says why, no plot.
+      std::cerr << fmt::format("tomp: {} not written: the solve returned no trajectory ({})\n",
+                               arguments.plot,
+                               ocp::to_string(result.status));
+    } else if (!arguments.plot.empty()) {
       io::render_plot(std::get<ocp::Solution>(result.result),
                       std::get<loader::OcpFile>(file.content).problem,
                       {.title = file.title.empty() ? arguments.file : file.title,
@@ -90,8 +117,11 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     std::cerr << "tomp: error: " << e.what() << "\n";
     return ExitStatus::kInternalError;
   }
-  for (const auto& [option, path] :
-       {std::pair{"json", arguments.json}, {"csv", arguments.csv}, {"plot", arguments.plot}}) {
+  const bool plotted =
+      file.is_ocp() && std::get<ocp::Solution>(result.result).trajectory.time.size() >= 2;
+  for (const auto& [option, path] : {std::pair{"json", arguments.json},
+                                     {"csv", arguments.csv},
+                                     {"plot", plotted ? arguments.plot : std::string()}}) {
     if (!path.empty()) {
       std::cout << fmt::format("{:<26}{}\n", std::string(option) + " written:", path);
     }

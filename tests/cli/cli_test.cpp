@@ -233,6 +233,34 @@ TEST_F(Cli, NotConvergedIsExitOneWithAResultFile) {
   EXPECT_EQ(r["iterations"], 1);
 }
 
+TEST_F(Cli, FailureAtTheStartIsExitOneWithAResultAndNoPlot) {
+  // The model is NaN at every point: the solve runs and ends with numerical_error.
+  const auto file = write("nan.toml", R"toml(
+[time]
+initial = 0.0
+final = 1.0
+[states]
+x = { initial = 0.0 }
+[controls]
+u = { knots = 3 }
+[dynamics]
+x = "sqrt(-1 - u^2)"
+[objective]
+mayer = "final(x)"
+)toml");
+  const auto json = path("nan.json");
+  const auto svg = path("nan.svg");
+  const auto csv = path("nan.csv");
+  const auto run = tomp({"solve", file, "--json", json, "--csv", csv, "--plot", svg, "-q"});
+  EXPECT_EQ(run.status, 1) << run.out << run.err;
+  EXPECT_EQ(testing::read_file(csv), "t,x,u\n") << "the header, no rows";
+  ASSERT_TRUE(fs::exists(json));
+  EXPECT_EQ(json_of(json)["status"], "numerical_error");
+  EXPECT_TRUE(json_of(json)["objective"].is_null());
+  EXPECT_FALSE(fs::exists(svg));
+  EXPECT_NE(run.err.find("no trajectory"), std::string::npos) << run.err;
+}
+
 TEST_F(Cli, MalformedFileIsExitTwoWithOneMessageAndNoResultFile) {
   const auto file = write("bad.toml", R"toml(
 [time]
