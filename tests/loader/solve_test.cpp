@@ -42,6 +42,24 @@ TEST(SolveFile, ConstrainedBrachistochroneMatchesTheCppModel) {
   expect_same_as_cpp("brachistochrone-constrained.toml", true, 1.7952);
 }
 
+TEST(SolveFile, ThreadsGiveTheSerialResult) {
+  // Compiled tapes evaluated from several threads at once (finite-difference runs in
+  // parallel) give exactly the serial result.
+  const auto loaded =
+      load_problem_file(example("brachistochrone-constrained.toml"),
+                        std::vector<tomp::loader::Override>{{"gradients", "forward"}});
+  const auto& file = std::get<tomp::loader::OcpFile>(loaded.content);
+  tomp::ocp::SolveOptions serial = file.options;
+  tomp::ocp::SolveOptions parallel = file.options;
+  parallel.threads = 4;
+  const auto a = tomp::ocp::solve(file.problem, serial);
+  const auto b = tomp::ocp::solve(file.problem, parallel);
+  ASSERT_TRUE(a.converged()) << a.message;
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.x, b.x);
+}
+
 TEST(SolveFile, Hs65ReachesItsOptimum) {
   const auto loaded = load_problem_file(example("hs65.toml"));
   ASSERT_FALSE(loaded.is_ocp());
@@ -51,6 +69,33 @@ TEST(SolveFile, Hs65ReachesItsOptimum) {
   EXPECT_NEAR(summary.objective, 0.9535288567, 1e-8);
   EXPECT_NEAR(summary.x(0), 3.650462, 1e-5);
   EXPECT_NEAR(summary.x(2), 4.620417, 1e-5);
+}
+
+TEST(SolveFile, EveryExampleFileSolvesToItsReference) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(TOMP_SOURCE_DIR) / "examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const auto loaded = load_problem_file(entry.path());
+    ASSERT_TRUE(loaded.reference.has_value());
+    double objective = 0.0;
+    bool converged = false;
+    if (loaded.is_ocp()) {
+      const auto& file = std::get<tomp::loader::OcpFile>(loaded.content);
+      const auto solution = tomp::ocp::solve(file.problem, file.options);
+      objective = solution.objective;
+      converged = solution.converged();
+    } else {
+      const auto& file = std::get<tomp::loader::NlpFile>(loaded.content);
+      const auto summary = tomp::nlp::minimize(file.problem, file.guess, file.options);
+      objective = file.maximize ? -summary.objective : summary.objective;
+      converged = summary.converged();
+    }
+    EXPECT_TRUE(converged);
+    EXPECT_NEAR(objective, loaded.reference->objective, loaded.reference->tolerance);
+    ++count;
+  }
+  EXPECT_GE(count, 6);
 }
 
 TEST(SolveFile, EveryBenchmarkFileLoads) {
