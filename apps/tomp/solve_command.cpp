@@ -81,6 +81,8 @@ ExitStatus solve_command(const SolveArguments& arguments) {
   const auto result = run(file, arguments.quiet ? nullptr : &std::cerr);
   std::cout << summary_of(file, result) << std::flush;
 
+  const bool has_trajectory =
+      file.is_ocp() && std::get<ocp::Solution>(result.result).trajectory.time.size() >= 2;
   // The solve ran: from here on a failure is not the input's fault.
   try {
     const auto context = context_of(file);
@@ -99,8 +101,6 @@ ExitStatus solve_command(const SolveArguments& arguments) {
           io::trajectory_csv(with_names(std::get<ocp::Solution>(result.result).trajectory,
                                         std::get<loader::OcpFile>(file.content).problem)));
     }
-    const bool has_trajectory =
-        file.is_ocp() && std::get<ocp::Solution>(result.result).trajectory.time.size() >= 2;
     if (!arguments.plot.empty() && !has_trajectory) {
       // A solve that failed at its start has no trajectory: the status says why, no plot.
       std::cerr << fmt::format("tomp: {} not written: the solve returned no trajectory ({})\n",
@@ -117,11 +117,9 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     std::cerr << "tomp: error: " << e.what() << "\n";
     return ExitStatus::kInternalError;
   }
-  const bool plotted =
-      file.is_ocp() && std::get<ocp::Solution>(result.result).trajectory.time.size() >= 2;
   for (const auto& [option, path] : {std::pair{"json", arguments.json},
                                      {"csv", arguments.csv},
-                                     {"plot", plotted ? arguments.plot : std::string()}}) {
+                                     {"plot", has_trajectory ? arguments.plot : std::string()}}) {
     if (!path.empty()) {
       std::cout << fmt::format("{:<26}{}\n", std::string(option) + " written:", path);
     }
