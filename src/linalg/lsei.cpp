@@ -14,8 +14,7 @@ namespace tomp::linalg {
 
 namespace {
 
-constexpr double kPivotTolerance = 2.22e-16;      // Kraft's absolute pivot threshold
-constexpr double kRelativeRankTolerance = 1e-10;  // dependent equality rows (slsqp.md §12.4)
+constexpr double kPivotTolerance = 2.22e-16;  // Kraft's absolute pivot threshold
 
 // True when E is square and upper triangular (SLSQP's E = D^1/2 L' always is).
 bool is_upper_triangular(const Eigen::Ref<const Eigen::MatrixXd>& e) {
@@ -72,7 +71,7 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
     double rmax = 0.0;
     for (Eigen::Index i = 0; i < mc; ++i) rmax = std::max(rmax, std::abs(r(i, i)));
     for (Eigen::Index i = 0; i < mc; ++i) {
-      if (!(std::abs(r(i, i)) > std::max(kPivotTolerance, kRelativeRankTolerance * rmax))) {
+      if (!(std::abs(r(i, i)) > std::max(kPivotTolerance, rank_tolerance_ * rmax))) {
         pivoted = true;
       }
     }
@@ -84,7 +83,7 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
     const double r00 = std::abs(r(0, 0));
     rank = 0;
     for (Eigen::Index i = 0; i < mc; ++i) {
-      if (std::abs(r(i, i)) > std::max(kPivotTolerance, kRelativeRankTolerance * r00)) ++rank;
+      if (std::abs(r(i, i)) > std::max(kPivotTolerance, rank_tolerance_ * r00)) ++rank;
     }
     perm_ = pivoted_qr_.colsPermutation().indices();
   } else {
@@ -109,7 +108,9 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
     const double predicted = rank > 0 ? r.col(i).head(rank).dot(y_.head(rank)) : 0.0;
     const double scale =
         std::abs(permuted_d_(i)) + (rank > 0 ? r.col(i).head(rank).norm() * y1_norm : 0.0);
-    if (!(std::abs(predicted - permuted_d_(i)) <= 1e-8 * scale + 1e-14))
+    // As inaccurate as the rows themselves: rank_tolerance_ reflects their accuracy.
+    if (!(std::abs(predicted - permuted_d_(i)) <=
+          std::max(1e-8, 10.0 * rank_tolerance_) * scale + 1e-14))
       return LsqStatus::kSingularC;
   }
 

@@ -55,6 +55,13 @@ int finite_difference_gradients(const NlpProblem& problem,
         std::pow(options.finite_difference_step, 2.0 / 3.0) * std::max(1.0, std::abs(x(i)));
     const double room_up = hi - x(i);
     const double room_down = x(i) - lo;
+    if (!(room_up > 0.0) && !(room_down > 0.0)) {
+      // A fixed variable (lower == upper): it cannot move, so its derivatives never enter
+      // a step (the QP's bounds fix d_i = 0) nor the KKT measure (projected to 0).
+      g(i) = 0.0;
+      jacobian.col(i).setZero();
+      continue;
+    }
     bool done = false;
     if (options.central_differences && room_up >= hc && room_down >= hc) {
       xp(i) = x(i) + hc;
@@ -101,12 +108,19 @@ SlsqpSummary minimize(const NlpProblem& problem,
   if (x0.size() != problem.num_variables)
     throw InvalidArgument(
         fmt::format("x0: size {}, expected {}", x0.size(), problem.num_variables));
+  SlsqpOptions solver_options = options;
+  if (!problem.gradients) {
+    // Difference rows are accurate to about the step: rows that differ by less are
+    // dependent (slsqp.md §12.4, §12.8).
+    solver_options.dependency_tolerance =
+        std::max(options.dependency_tolerance, 100.0 * options.finite_difference_step);
+  }
   Slsqp solver(problem.num_variables,
                problem.num_equalities,
                problem.num_inequalities,
                problem.lower,
                problem.upper,
-               options);
+               solver_options);
   const Eigen::Index n = problem.num_variables;
   const Eigen::Index m = problem.num_equalities + problem.num_inequalities;
   double f = 0.0;

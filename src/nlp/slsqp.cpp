@@ -68,15 +68,15 @@ Slsqp::Slsqp(int num_variables,
   }
   options_.validate();
   lsei_.set_max_iterations(options_.nnls_max_iterations);
+  lsei_.set_rank_tolerance(options_.dependency_tolerance);
 
-  // Workspace for the (augmented) LSQ problem: n + 1 unknowns.
-  const Eigen::Index n1 = n_ + 1;
-  const Eigen::Index mg_max = (m_ - meq_) + num_lower_ + num_upper_ + 2;
-  e_.setZero(n1, n1);
-  fvec_.setZero(n1);
-  cmat_.setZero(meq_, n1);
+  // Workspace for the LSQ problem (the elastic one is sized on first use).
+  const Eigen::Index mg_max = (m_ - meq_) + num_lower_ + num_upper_;
+  e_.setZero(n_, n_);
+  fvec_.setZero(n_);
+  cmat_.setZero(meq_, n_);
   dvec_.setZero(meq_);
-  gmat_.setZero(mg_max, n1);
+  gmat_.setZero(mg_max, n_);
   hvec_.setZero(mg_max);
   row_scale_.setOnes(m_);
   x_.setZero(n_);
@@ -88,7 +88,6 @@ Slsqp::Slsqp(int num_variables,
   g_new_.setZero(n_);
   a_new_.setZero(m_, n_);
   s_.setZero(n_);
-  d_.setZero(n_);
   ldl_.setIdentity(n_, n_);
   mu_.setZero(m_);
   r_.setZero(m_);
@@ -98,8 +97,6 @@ Slsqp::Slsqp(int num_variables,
   q_.setZero(n_);
   lq_.setZero(n_);
   kkt_work_.setZero(n_);
-  best_x_.setZero(n_);
-  best_c_.setZero(m_);
 }
 
 Request Slsqp::start(const Eigen::VectorXd& x0) {
@@ -160,8 +157,7 @@ Request Slsqp::resume() {
       if (!g_.allFinite() || !a_.allFinite())
         return finish(SlsqpStatus::kNonFiniteGradient,
                       "gradient or Jacobian is NaN or Inf at the starting point");
-      best_violation_ = kInf;
-      remember_least_violation();
+      gradients_current_ = true;
       summary_.iterations = 0;
       ireset_ = 0;
       s_.setZero();
@@ -169,6 +165,9 @@ Request Slsqp::resume() {
       r_.setZero();
       f0_ = f_;
       badlin_ = false;
+      elastic_stationary_ = false;
+      elastic_rho_ = 0.0;
+      max_scaled_multiplier_ = 0.0;
       reset_hessian();
       return iterate();
     }
@@ -184,7 +183,7 @@ Request Slsqp::resume() {
 
 bool Slsqp::reset_hessian() {
   ++ireset_;
-  summary_.hessian_resets = ireset_;
+  ++summary_.hessian_resets;
   if (ireset_ > options_.max_hessian_resets) return false;
   ldl_.setIdentity();
   hessian_is_identity_ = true;
@@ -211,15 +210,28 @@ double Slsqp::penalty_term(const Eigen::VectorXd& c) const {
   return sum;
 }
 
+double Slsqp::linearized_penalty_term() const {
+  // sum_j mu_j v_j(c + A s): the penalty the linearization predicts after the step.
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < m_; ++j) {
+    const double lin = c_(j) + a_.row(j).dot(s_);
+    sum += mu_(j) * (j < meq_ ? std::abs(lin) : std::max(0.0, -lin));
+  }
+  return sum;
+}
+
 double Slsqp::kkt_measure() const {
   // Projected gradient of the Lagrangian and complementarity, at xk_ with r_, g_, a_, c_.
+  // The projection is taken on the step (clamp(-grad, lower - x, upper - x)) rather than as
+  // x - P(x - grad): the latter rounds to 0 once |x| > 2^53 |grad| and would make a
+  // diverging iterate look stationary.
   Eigen::VectorXd& gradient = kkt_work_;
   gradient = g_;
   gradient.noalias() -= a_.transpose() * r_;
   double stationarity = 0.0;
   for (Eigen::Index i = 0; i < n_; ++i) {
-    const double projected = std::clamp(xk_(i) - gradient(i), lower_(i), upper_(i));
-    stationarity = std::max(stationarity, std::abs(xk_(i) - projected));
+    const double projected = std::clamp(-gradient(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
+    stationarity = std::max(stationarity, std::abs(projected));
   }
   stationarity /= std::max(1.0, g_.cwiseAbs().maxCoeff());
   double complementarity = 0.0;
@@ -229,88 +241,152 @@ double Slsqp::kkt_measure() const {
   return std::max(stationarity, complementarity);
 }
 
-void Slsqp::remember_least_violation() {
-  const double violation = violation_sum(c_);
-  if (violation < best_violation_) {
-    best_violation_ = violation;
-    best_x_ = xk_;
-    best_f_ = f_;
-    best_c_ = c_;
+bool Slsqp::diverging() const {
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    if ((xk_(i) > options_.divergence_limit && upper_(i) == kInf) ||
+        (xk_(i) < -options_.divergence_limit && lower_(i) == -kInf))
+      return true;
   }
+  return false;
 }
 
-LsqStatus Slsqp::solve_lsq(bool augmented, double rho) {
-  // Builds min ||E d - F|| s.t. C d = dc, G d >= h from B = L D L' (E = D^1/2 L',
-  // F = -D^-1/2 L^-1 g), the linearized constraints (scaled rows) and the bounds.
-  const Eigen::Index nu = augmented ? n_ + 1 : n_;
-  auto e = e_.topLeftCorner(nu, nu);
-  e.setZero();
+void Slsqp::fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorXd> f) {
+  // E = D^1/2 L' (upper triangular) and F = -D^-1/2 L^-1 g in the leading n x n block.
   for (Eigen::Index i = 0; i < n_; ++i) {
     const double sd = std::sqrt(ldl_(i, i));
     e(i, i) = sd;
     for (Eigen::Index j = i + 1; j < n_; ++j) e(i, j) = sd * ldl_(j, i);
   }
-  // F: forward substitution L w = g, F = -w / sqrt(D).
   work_ = g_;
   for (Eigen::Index i = 0; i < n_; ++i) {
     double sum = work_(i);
     for (Eigen::Index j = 0; j < i; ++j) sum -= ldl_(i, j) * work_(j);
     work_(i) = sum;
   }
-  auto f = fvec_.head(nu);
   for (Eigen::Index i = 0; i < n_; ++i) f(i) = -work_(i) / std::sqrt(ldl_(i, i));
-  if (augmented) {
-    e(n_, n_) = rho;
-    f(n_) = 0.0;
-  }
-  auto cm = cmat_.leftCols(nu);
+}
+
+LsqStatus Slsqp::solve_lsq() {
+  // Builds min ||E d - F|| s.t. C d = dc, G d >= h from B = L D L', the linearized
+  // constraints (scaled rows) and the bounds.
+  e_.setZero();
+  fill_factor(e_, fvec_);
   for (Eigen::Index j = 0; j < meq_; ++j) {
     const double sc = row_scale_(j);
-    cm.row(j).head(n_) = sc * a_.row(j);
-    if (augmented) cm(j, n_) = -sc * c_(j);
+    cmat_.row(j) = sc * a_.row(j);
     dvec_(j) = -sc * c_(j);
   }
   Eigen::Index row = 0;
-  auto gm = gmat_.leftCols(nu);
-  gm.setZero();
+  gmat_.setZero();
   for (Eigen::Index j = meq_; j < m_; ++j, ++row) {
     const double sc = row_scale_(j);
-    gm.row(row).head(n_) = sc * a_.row(j);
-    if (augmented) gm(row, n_) = sc * std::max(0.0, -c_(j));
+    gmat_.row(row) = sc * a_.row(j);
     hvec_(row) = -sc * c_(j);
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
     if (std::isfinite(lower_(i))) {
-      gm(row, i) = 1.0;
+      gmat_(row, i) = 1.0;
       hvec_(row) = lower_(i) - xk_(i);
       ++row;
     }
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
     if (std::isfinite(upper_(i))) {
-      gm(row, i) = -1.0;
+      gmat_(row, i) = -1.0;
       hvec_(row) = xk_(i) - upper_(i);
       ++row;
     }
   }
-  if (augmented) {
-    gm(row, n_) = 1.0;
-    hvec_(row) = 0.0;
-    ++row;
-    gm(row, n_) = -1.0;
-    hvec_(row) = -1.0;
-    ++row;
-  }
   const LsqStatus status =
-      lsei_.solve(e, f, cm, dvec_, gm.topRows(row), hvec_.head(row), sol_, lambda_);
+      lsei_.solve(e_, fvec_, cmat_, dvec_, gmat_.topRows(row), hvec_.head(row), sol_, lambda_);
   if (status != LsqStatus::kOk) return status;
   // Multipliers of the unscaled constraints (bound multipliers are discarded).
-  for (Eigen::Index j = 0; j < meq_; ++j) r_(j) = row_scale_(j) * lambda_(j);
-  for (Eigen::Index j = meq_; j < m_; ++j) r_(j) = row_scale_(j) * lambda_(j);
-  // Clip d into the bounds (slsqp.md §12.1), delta into [0, 1].
+  for (Eigen::Index j = 0; j < m_; ++j) {
+    r_(j) = row_scale_(j) * lambda_(j);
+    max_scaled_multiplier_ = std::max(max_scaled_multiplier_, std::abs(lambda_(j)));
+  }
+  // Clip d into the bounds (slsqp.md §12.1).
   for (Eigen::Index i = 0; i < n_; ++i)
     s_(i) = std::clamp(sol_(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
-  h4_ = augmented ? 1.0 - std::clamp(sol_(n_), 0.0, 1.0) : 1.0;
+  return LsqStatus::kOk;
+}
+
+LsqStatus Slsqp::solve_elastic(double rho) {
+  // The elastic QP (an Sl1QP step, Fletcher 1985): every scaled row gets its own
+  // relaxation, t_j >= 0 for an inequality (a d + c + t >= 0) and a pair p_j, q_j >= 0 for an
+  // equality (a d + c + p >= 0, -(a d + c) + q >= 0, so p + q >= |a d + c|), priced at rho
+  // each. The problem is always feasible (d = 0 with t = violation), and a row that cannot
+  // be met (for instance a zero gradient row) is relaxed alone instead of dropping every
+  // constraint as Kraft's single factor does. The linear price enters the least-squares form
+  // as 1/2 eps t^2 + rho t with eps = 1e-6 rho: E gets sqrt(eps) and F gets -rho / sqrt(eps)
+  // on the relaxation columns, which keeps E triangular and nonsingular; the quadratic part
+  // doubles the price only at a scaled violation of 1e6.
+  const Eigen::Index ne = 2 * meq_ + (m_ - meq_);
+  const Eigen::Index nu = n_ + ne;
+  const Eigen::Index ng = ne + num_lower_ + num_upper_ + ne;
+  if (elastic_e_.rows() != nu) {
+    elastic_e_.resize(nu, nu);
+    elastic_f_.resize(nu);
+    elastic_g_.resize(ng, nu);
+    elastic_h_.resize(ng);
+    elastic_c_.resize(0, nu);
+    elastic_d_.resize(0);
+  }
+  elastic_e_.setZero();
+  fill_factor(elastic_e_, elastic_f_);
+  const double root_eps = 1e-3 * std::sqrt(rho);
+  for (Eigen::Index k = 0; k < ne; ++k) {
+    elastic_e_(n_ + k, n_ + k) = root_eps;
+    elastic_f_(n_ + k) = -rho / root_eps;
+  }
+  elastic_g_.setZero();
+  Eigen::Index row = 0;
+  for (Eigen::Index j = 0; j < m_; ++j) {
+    const double sc = row_scale_(j);
+    const Eigen::Index k = j < meq_ ? 2 * j : meq_ + j;
+    elastic_g_.row(row).head(n_) = sc * a_.row(j);
+    elastic_g_(row, n_ + k) = 1.0;
+    elastic_h_(row) = -sc * c_(j);
+    ++row;
+    if (j < meq_) {
+      elastic_g_.row(row).head(n_) = -sc * a_.row(j);
+      elastic_g_(row, n_ + k + 1) = 1.0;
+      elastic_h_(row) = sc * c_(j);
+      ++row;
+    }
+  }
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    if (std::isfinite(lower_(i))) {
+      elastic_g_(row, i) = 1.0;
+      elastic_h_(row) = lower_(i) - xk_(i);
+      ++row;
+    }
+  }
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    if (std::isfinite(upper_(i))) {
+      elastic_g_(row, i) = -1.0;
+      elastic_h_(row) = xk_(i) - upper_(i);
+      ++row;
+    }
+  }
+  for (Eigen::Index k = 0; k < ne; ++k, ++row) {
+    elastic_g_(row, n_ + k) = 1.0;
+    elastic_h_(row) = 0.0;
+  }
+  const LsqStatus status = lsei_.solve(
+      elastic_e_, elastic_f_, elastic_c_, elastic_d_, elastic_g_, elastic_h_, sol_, lambda_);
+  if (status != LsqStatus::kOk) return status;
+  row = 0;
+  for (Eigen::Index j = 0; j < m_; ++j) {
+    r_(j) = row_scale_(j) * lambda_(row);
+    ++row;
+    if (j < meq_) {
+      r_(j) -= row_scale_(j) * lambda_(row);
+      ++row;
+    }
+  }
+  for (Eigen::Index i = 0; i < n_; ++i)
+    s_(i) = std::clamp(sol_(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
   return LsqStatus::kOk;
 }
 
@@ -320,17 +396,49 @@ LsqStatus Slsqp::search_direction() {
     row_scale_(j) = options_.scale_constraints && norm > 0.0 ? 1.0 / norm : 1.0;
   }
   badlin_ = false;
-  LsqStatus status = solve_lsq(false, 0.0);
-  if (status == LsqStatus::kIncompatible || status == LsqStatus::kSingularC) {
-    // Inconsistent linearization: elastic problem in (d, delta).
-    badlin_ = true;
-    double rho = 100.0;
-    for (int attempt = 0; attempt < 6; ++attempt, rho *= 10.0) {
-      status = solve_lsq(true, rho);
-      if (status != LsqStatus::kIncompatible) break;
+  elastic_stationary_ = false;
+  LsqStatus status = solve_lsq();
+  if (status != LsqStatus::kIncompatible && status != LsqStatus::kSingularC) return status;
+  // Inconsistent linearization: the elastic QP.
+  badlin_ = true;
+  ++summary_.elastic_iterations;
+  const double gscale = std::max(1.0, g_.norm());
+  const double rho_max = options_.max_elastic_penalty * gscale;
+  double scaled_violation = 0.0;
+  for (Eigen::Index j = 0; j < m_; ++j)
+    scaled_violation += row_scale_(j) * (j < meq_ ? std::abs(c_(j)) : std::max(0.0, -c_(j)));
+  auto reduction = [&] {
+    double remaining = 0.0;
+    for (Eigen::Index j = 0; j < m_; ++j) {
+      const double lin = c_(j) + a_.row(j).dot(s_);
+      remaining += row_scale_(j) * (j < meq_ ? std::abs(lin) : std::max(0.0, -lin));
     }
+    return scaled_violation - remaining;
+  };
+  // The largest penalty first: there the objective is negligible and the step reduces the
+  // linearized l1 violation as far as it can be reduced (Byrd, Nocedal and Waltz's
+  // steering). No reduction, or no step, means x is a first-order stationary point of the
+  // violation.
+  status = solve_elastic(rho_max);
+  if (status != LsqStatus::kOk) return status;
+  const double best = reduction();
+  if (best <= 1e-6 * scaled_violation ||
+      s_.lpNorm<Eigen::Infinity>() <=
+          options_.accuracy * std::max(1.0, xk_.lpNorm<Eigen::Infinity>())) {
+    elastic_stationary_ = true;
+    return LsqStatus::kOk;
   }
-  return status;
+  // Then the smallest penalty (above every multiplier seen: exactness of the l1 penalty)
+  // whose step achieves a tenth of that reduction, growing tenfold.
+  elastic_rho_ =
+      std::max({elastic_rho_, options_.elastic_penalty * gscale, 2.0 * max_scaled_multiplier_});
+  while (elastic_rho_ < rho_max) {
+    status = solve_elastic(elastic_rho_);
+    if (status != LsqStatus::kOk) return status;
+    if (reduction() >= 0.1 * best) return LsqStatus::kOk;
+    elastic_rho_ = std::min(10.0 * elastic_rho_, rho_max);
+  }
+  return solve_elastic(rho_max);
 }
 
 Request Slsqp::iterate() {
@@ -339,16 +447,22 @@ Request Slsqp::iterate() {
     if (summary_.iterations > options_.max_iterations) {
       summary_.iterations = options_.max_iterations;
       return finish(SlsqpStatus::kIterationLimit,
-                    fmt::format("iteration limit {} reached", options_.max_iterations));
+                    fmt::format("iteration limit {} reached (KKT measure {:.3g}, max violation "
+                                "{:.3g})",
+                                options_.max_iterations,
+                                kkt_measure(),
+                                violation_max(c_)));
     }
     const LsqStatus status = search_direction();
     if (status != LsqStatus::kOk) {
-      if (!hessian_is_identity_ && status != LsqStatus::kIncompatible && reset_hessian())
-        continue;  // retry with B = I
+      if (!hessian_is_identity_ && reset_hessian()) continue;  // retry with B = I
       switch (status) {
+        case LsqStatus::kOk:
+          break;
         case LsqStatus::kIncompatible:
-          return finish(SlsqpStatus::kInfeasible,
-                        "linearized constraints incompatible (elastic subproblem failed)");
+          // The elastic QP is feasible by construction: only rounding gets here.
+          return finish(SlsqpStatus::kNumericalError,
+                        "the elastic QP reported incompatible constraints (rounding)");
         case LsqStatus::kIterationLimit:
           return finish(SlsqpStatus::kQpIterationLimit, "NNLS iteration limit in the QP");
         case LsqStatus::kSingularE:
@@ -356,16 +470,23 @@ Request Slsqp::iterate() {
         case LsqStatus::kRankDeficient:
           return finish(SlsqpStatus::kRankDeficient,
                         "rank-deficient equality-constrained QP subproblem");
-        default:
+        case LsqStatus::kTooManyEqualities:
+        case LsqStatus::kSingularC:
           return finish(SlsqpStatus::kSingularEqualities,
                         fmt::format("QP subproblem failed: {}", linalg::to_string(status)));
+        case LsqStatus::kNotFinite:
+          return finish(SlsqpStatus::kNumericalError, "QP data not finite");
       }
     }
-    // Inconsistent linearization and no step left: a (local) minimum of the violation.
-    if (badlin_ && s_.norm() <= options_.accuracy * std::max(1.0, x_.norm()))
-      return finish(SlsqpStatus::kInfeasible,
-                    "linearized constraints inconsistent and no step reduces the violation: x is "
-                    "the least-violation point found");
+    if (elastic_stationary_) {
+      if (violation_max(c_) > options_.feasibility_tolerance)
+        return finish(SlsqpStatus::kInfeasible,
+                      fmt::format("the elastic QP at its largest penalty finds no step that "
+                                  "reduces the linearized violation: x is a stationary point "
+                                  "of the constraint violation (max violation {:.3g})",
+                                  violation_max(c_)));
+      badlin_ = false;  // feasible: judged by the usual tests below
+    }
     // Multipliers, penalty weights, test A, slope (slsqp.md §6).
     v_ = g_;
     v_.noalias() -= a_.transpose() * r_;
@@ -373,7 +494,7 @@ Request Slsqp::iterate() {
     xk_ = x_;
     const double gs = g_.dot(s_);
     const double h1 = std::abs(gs) + (r_.cwiseAbs().cwiseProduct(c_.cwiseAbs())).sum();
-    const double h2 = violation_sum(c_);
+    const double h2 = violation_max(c_);
     for (Eigen::Index j = 0; j < m_; ++j)
       mu_(j) = std::max(std::abs(r_(j)), 0.5 * (mu_(j) + std::abs(r_(j))));
     kkt_k_ = kkt_measure();
@@ -382,13 +503,16 @@ Request Slsqp::iterate() {
         kkt_k_ < options_.kkt_tolerance)
       return finish(SlsqpStatus::kConverged, "converged: QP step negligible at a feasible point");
     t0_ = f_ + penalty_term(c_);
-    h3_ = gs - h4_ * penalty_term(c_);
+    // Predicted change of the merit function: Kraft's gs - sum mu v for a consistent QP
+    // (whose step meets the linearized constraints); the elastic step may leave part of the
+    // linearized violation, which the prediction keeps.
+    h3_ = gs - penalty_term(c_) + (badlin_ ? linearized_penalty_term() : 0.0);
     if (h3_ >= 0.0) {
       // No descent direction: accept a KKT point, else reset B (slsqp.md §12.2).
       if (h2 < options_.feasibility_tolerance && !badlin_ && kkt_k_ < options_.kkt_tolerance)
         return finish(SlsqpStatus::kConverged,
                       "converged: no descent direction left at a feasible KKT point");
-      if (!reset_hessian()) return relaxed_test();
+      if (!reset_hessian()) return no_descent();
       continue;
     }
     alpha_ = 1.0;
@@ -413,14 +537,19 @@ Request Slsqp::trial_point() {
 Request Slsqp::line_search() {
   const bool finite = std::isfinite(f_trial_) && c_trial_.allFinite();
   if (!finite) {
-    if (line_ >= options_.max_line_search_trials) {
-      x_ = xk_;
-      return finish(
-          SlsqpStatus::kNumericalError,
-          fmt::format("f or c NaN or Inf at all {} trial points of the line search", line_));
+    // The model cannot be evaluated there (a failed simulation, a square root of a negative
+    // state): shrink the step while a smaller one is possible, then try B = I, and only then
+    // give up (slsqp.md §12.6).
+    if (alpha_total_ * options_.nonfinite_step_reduction >= options_.min_nonfinite_step) {
+      alpha_ = options_.nonfinite_step_reduction;
+      return trial_point();
     }
-    alpha_ = options_.nonfinite_step_reduction;
-    return trial_point();
+    x_ = xk_;
+    if (!hessian_is_identity_ && reset_hessian()) return iterate();
+    return finish(SlsqpStatus::kNumericalError,
+                  fmt::format("f or c NaN or Inf at every trial point of the line search, "
+                              "down to {:.3g} of the QP step with B = I",
+                              alpha_total_));
   }
   const double h1 = f_trial_ + penalty_term(c_trial_) - t0_;
   if (!(h1 <= options_.armijo_factor * h3_) && line_ < options_.max_line_search_trials) {
@@ -428,19 +557,25 @@ Request Slsqp::line_search() {
     return trial_point();
   }
   // Accepted.
+  const bool progress = -h1 > options_.accuracy * std::max(1.0, std::abs(t0_));
   f_ = f_trial_;
   c_ = c_trial_;
   xk_ = x_;
+  gradients_current_ = false;
+  if (progress) ireset_ = 0;  // resets count only while no progress is made
   summary_.objective = f_;
-  remember_least_violation();
-  const double violation = violation_sum(c_);
-  if (options_.callback) {
-    IterationRecord record{
-        summary_.iterations, f_, violation, alpha_total_, kkt_k_, line_, badlin_};
-    options_.callback(record);
-  }
-  summary_.records.push_back(
-      IterationRecord{summary_.iterations, f_, violation, alpha_total_, kkt_k_, line_, badlin_});
+  const double violation = violation_max(c_);
+  const IterationRecord record{
+      summary_.iterations, f_, violation, alpha_total_, kkt_k_, line_, badlin_};
+  summary_.records.push_back(record);
+  if (options_.callback && options_.callback(record) == CallbackAction::kStop)
+    return finish(SlsqpStatus::kInterrupted, "stopped by the callback");
+  if (f_ < f0_ && diverging())
+    return finish(SlsqpStatus::kUnbounded,
+                  fmt::format("the iterates diverge: a variable without bound passed {:.3g} "
+                              "while f decreased to {:.6g}",
+                              options_.divergence_limit,
+                              f_));
   const double fscale = std::max(1.0, std::abs(f_));
   pending_test_b_ = (std::abs(f_ - f0_) < options_.accuracy * fscale ||
                      s_.norm() < options_.accuracy * std::max(1.0, x_.norm())) &&
@@ -457,6 +592,7 @@ Request Slsqp::after_gradients() {
   }
   g_ = g_new_;
   a_ = a_new_;
+  gradients_current_ = true;
   if (pending_test_b_ && kkt_measure() < options_.kkt_tolerance)
     return finish(SlsqpStatus::kConverged,
                   "converged: change of f or x below tolerance at a feasible KKT point");
@@ -480,7 +616,7 @@ Request Slsqp::after_gradients() {
     a = 0.2 * b;
   }
   if (!(a != 0.0 && b != 0.0 && std::isfinite(a) && std::isfinite(b))) {
-    if (!reset_hessian()) return relaxed_test();
+    if (!reset_hessian()) return no_descent();
     return iterate();
   }
   ldl_update(y, 1.0 / a);
@@ -490,7 +626,7 @@ Request Slsqp::after_gradients() {
   const double dmin = diagonal.minCoeff();
   const double dmax = diagonal.maxCoeff();
   if (!ldl_.allFinite() || !(dmin > 0.0) || dmax > kMaxDiagonalRatio * dmin) {
-    if (!reset_hessian()) return relaxed_test();
+    if (!reset_hessian()) return no_descent();
   }
   return iterate();
 }
@@ -543,26 +679,23 @@ void Slsqp::ldl_update(Eigen::VectorXd& z, double sigma) {
   }
 }
 
-Request Slsqp::relaxed_test() {
-  // Reached when a reset would exceed max_hessian_resets (slsqp.md §9, with a fresh h3).
-  const double tol = 10.0 * options_.accuracy;
-  const double violation = violation_sum(c_);
-  const double fscale = std::max(1.0, std::abs(f_));
-  if ((std::abs(f_ - f0_) < tol * fscale || s_.norm() < tol * std::max(1.0, xk_.norm())) &&
-      violation < 10.0 * options_.feasibility_tolerance && !badlin_)
-    return finish(SlsqpStatus::kConverged,
-                  "converged to the relaxed tolerance after repeated Hessian resets");
-  if (violation < options_.feasibility_tolerance && !badlin_ &&
-      kkt_measure() < options_.kkt_tolerance)
+Request Slsqp::no_descent() {
+  // Reached when a reset would exceed max_hessian_resets without progress in between.
+  // Kraft's relaxed test (slsqp.md §9) accepted a point by the change of f or x alone; here
+  // only the KKT check decides (slsqp.md §12.2).
+  const double violation = violation_max(c_);
+  const double kkt = kkt_measure();
+  if (violation < options_.feasibility_tolerance && !badlin_ && kkt < options_.kkt_tolerance)
     return finish(SlsqpStatus::kConverged,
                   "converged: KKT conditions hold after repeated Hessian resets");
-  if (badlin_)
-    return finish(SlsqpStatus::kInfeasible,
-                  "linearized constraints inconsistent: no feasible point found; x is the "
-                  "least-violation point");
   return finish(SlsqpStatus::kLineSearchFailed,
-                "positive directional derivative for the line search after repeated Hessian "
-                "resets");
+                fmt::format("no descent direction after {} Hessian resets without progress: "
+                            "KKT measure {:.3g} (tolerance {:.3g}), max violation {:.3g}{}",
+                            options_.max_hessian_resets,
+                            kkt,
+                            options_.kkt_tolerance,
+                            violation,
+                            badlin_ ? ", linearization inconsistent" : ""));
 }
 
 Request Slsqp::finish(SlsqpStatus status, std::string message) {
@@ -570,21 +703,15 @@ Request Slsqp::finish(SlsqpStatus status, std::string message) {
   request_ = Request::kDone;
   summary_.status = status;
   summary_.message = std::move(message);
-  const bool use_best = status == SlsqpStatus::kInfeasible && best_violation_ < violation_sum(c_);
-  if (use_best) {
-    x_ = best_x_;
-    summary_.objective = best_f_;
-    summary_.max_constraint_violation = violation_max(best_c_);
-  } else {
-    x_ = xk_;
-    summary_.objective = f_;
-    summary_.max_constraint_violation = c_.allFinite() ? violation_max(c_) : kInf;
-  }
+  x_ = xk_;
+  summary_.objective = f_;
+  summary_.max_constraint_violation = c_.allFinite() ? violation_max(c_) : kInf;
   summary_.x = x_;
   summary_.multipliers = r_;
   const bool data_finite =
       std::isfinite(f_) && c_.allFinite() && g_.allFinite() && a_.allFinite() && r_.allFinite();
-  summary_.kkt_measure = data_finite ? kkt_measure() : std::numeric_limits<double>::quiet_NaN();
+  summary_.kkt_measure =
+      data_finite && gradients_current_ ? kkt_measure() : std::numeric_limits<double>::quiet_NaN();
   if (status == SlsqpStatus::kConverged && !(data_finite && x_.allFinite())) {
     summary_.status = SlsqpStatus::kNumericalError;
     summary_.message = "non-finite values at the final point";

@@ -24,6 +24,16 @@ std::vector<std::string> SlsqpOptions::validation_errors() const {
   positive("feasibility_tolerance", feasibility_tolerance);
   positive("kkt_tolerance", kkt_tolerance);
   positive("finite_difference_step", finite_difference_step);
+  positive("dependency_tolerance", dependency_tolerance);
+  positive("elastic_penalty", elastic_penalty);
+  positive("divergence_limit", divergence_limit);
+  open_unit("min_nonfinite_step", min_nonfinite_step);
+  if (!(max_elastic_penalty >= elastic_penalty) || !std::isfinite(max_elastic_penalty))
+    errors.push_back(
+        fmt::format("max_elastic_penalty: {}, expected a finite value >= "
+                    "elastic_penalty ({})",
+                    max_elastic_penalty,
+                    elastic_penalty));
   open_unit("armijo_factor", armijo_factor);
   open_unit("min_step_reduction", min_step_reduction);
   open_unit("nonfinite_step_reduction", nonfinite_step_reduction);

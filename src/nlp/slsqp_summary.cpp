@@ -34,6 +34,10 @@ std::string_view to_string(SlsqpStatus status) noexcept {
       return "NonFiniteStart";
     case SlsqpStatus::kNonFiniteGradient:
       return "NonFiniteGradient";
+    case SlsqpStatus::kInterrupted:
+      return "Interrupted";
+    case SlsqpStatus::kUnbounded:
+      return "Unbounded";
   }
   return "Unknown";
 }
@@ -65,6 +69,8 @@ std::string SlsqpSummary::full_report() const {
   if (finite_difference_evaluations > 0)
     out += fmt::format("  finite-difference f/c     {}\n", finite_difference_evaluations);
   out += fmt::format("  Hessian resets            {}\n", hessian_resets);
+  if (elastic_iterations > 0)
+    out += fmt::format("  elastic QP iterations     {}\n", elastic_iterations);
   out += fmt::format("  wall time                 {:.6f} s\n", wall_seconds);
   if (start_point_clipped) out += "  warning                   x0 was clipped into the bounds\n";
   out += "  x                        ";

@@ -174,9 +174,9 @@ TEST(SlsqpOptions, ValidateReportsEveryProblemAtOnce) {
 
 TEST(SlsqpSummary, StatusNamesAreDistinctAndReportsReadable) {
   std::set<std::string> names;
-  for (int s = 0; s <= static_cast<int>(SlsqpStatus::kNonFiniteGradient); ++s)
+  for (int s = 0; s <= static_cast<int>(SlsqpStatus::kUnbounded); ++s)
     names.insert(std::string(tomp::nlp::to_string(static_cast<SlsqpStatus>(s))));
-  EXPECT_EQ(names.size(), static_cast<std::size_t>(SlsqpStatus::kNonFiniteGradient) + 1);
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(SlsqpStatus::kUnbounded) + 1);
   const auto summary = minimize(from_hs(hs("HS35")), hs("HS35").x0);
   EXPECT_EQ(summary.brief_report().find('\n'), std::string::npos);
   EXPECT_THAT(summary.brief_report(), HasSubstr("Converged"));

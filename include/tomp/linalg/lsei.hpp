@@ -25,6 +25,10 @@ class LseiSolver {
   /// Passed to the inner NNLS solver (<= 0: its default).
   void set_max_iterations(int max_iterations) noexcept { lsi_.set_max_iterations(max_iterations); }
 
+  /// Relative pivot threshold of the rank-revealing QR of C' (default 1e-10): a row whose
+  /// pivot is below tolerance * (largest pivot) counts as dependent on the others.
+  void set_rank_tolerance(double tolerance) noexcept { rank_tolerance_ = tolerance; }
+
   /// Solves min ||E x - f|| s.t. C x = d, G x >= h. E is me x n (me >= n when there are
   /// inequality rows), C is mc x n, G is mg x n. x is resized to n; multipliers to mc + mg
   /// (equalities first, then the inequality multipliers >= 0), satisfying the stationarity
@@ -54,6 +58,7 @@ class LseiSolver {
   Eigen::VectorXd y_, f_tilde_, h_tilde_, y2_, lambda_g_, rhs_, permuted_d_, mu_, fw_, u_;
   Eigen::VectorXi perm_;
   int equality_rank_ = 0;
+  double rank_tolerance_ = 1e-10;
 };
 
 }  // namespace tomp::linalg

@@ -17,10 +17,13 @@
 //
 // The method: the QP subproblem is solved as a least-squares problem (LSEI of the linalg
 // module) with B = L D L' updated by damped BFGS (Powell), an L1 merit function with an
-// Armijo line search and quadratic-interpolation step reduction, and an elastic (delta)
-// subproblem when the linearized constraints are inconsistent. Beyond Kraft's code
-// (slsqp.md §12): iterates never leave the bounds, NaN/Inf trial points are backtracked,
-// dependent equality rows are dropped, relative stopping tests and a final KKT check.
+// Armijo line search and quadratic-interpolation step reduction. Beyond Kraft's code
+// (slsqp.md §12, docs/slsqp.md): inconsistent linearizations are replaced by an elastic
+// (l1-penalty) QP that relaxes every constraint row at its own cost (Kraft's single factor
+// drops all of them when one row is zero), so they continue the solve; iterates never leave
+// the bounds; NaN/Inf trial points are backtracked down to a tiny step, then B is reset;
+// dependent equality rows are dropped; relative stopping tests; "converged" only with the
+// KKT check passed; diverging iterates end "unbounded"; the callback can stop the solve.
 #pragma once
 
 #include <Eigen/Core>
@@ -97,17 +100,20 @@ class Slsqp {
   Request trial_point();
   Request line_search();
   Request after_gradients();
-  Request relaxed_test();
+  Request no_descent();
   Request finish(SlsqpStatus status, std::string message);
   bool reset_hessian();
   linalg::LsqStatus search_direction();
-  linalg::LsqStatus solve_lsq(bool augmented, double rho);
+  linalg::LsqStatus solve_lsq();
+  linalg::LsqStatus solve_elastic(double rho);
+  void fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorXd> f);
   double violation_sum(const Eigen::VectorXd& c) const;
   double violation_max(const Eigen::VectorXd& c) const;
   double penalty_term(const Eigen::VectorXd& c) const;
+  double linearized_penalty_term() const;
   double kkt_measure() const;
+  bool diverging() const;
   void ldl_update(Eigen::VectorXd& z, double sigma);
-  void remember_least_violation();
 
   // Problem and options.
   Eigen::Index n_, meq_, m_;
@@ -127,27 +133,28 @@ class Slsqp {
   Eigen::VectorXd c_trial_, g_new_;
   Eigen::MatrixXd a_new_;
   bool functions_set_ = false, gradients_set_ = false;
-  Eigen::VectorXd s_;    // step
-  Eigen::VectorXd d_;    // unscaled QP direction
-  Eigen::MatrixXd ldl_;  // strict lower part L, diagonal D
-  Eigen::VectorXd mu_;   // penalty weights
-  Eigen::VectorXd r_;    // QP multipliers r_1..r_m
-  Eigen::VectorXd v_;    // gradient of the Lagrangian at x_k
-  int ireset_ = 0, line_ = 0;
-  bool badlin_ = false;
+  bool gradients_current_ = false;   // g_, a_ belong to xk_ (false between acceptance and g)
+  Eigen::VectorXd s_;                // step
+  Eigen::MatrixXd ldl_;              // strict lower part L, diagonal D
+  Eigen::VectorXd mu_;               // penalty weights
+  Eigen::VectorXd r_;                // QP multipliers r_1..r_m
+  Eigen::VectorXd v_;                // gradient of the Lagrangian at x_k
+  int ireset_ = 0, line_ = 0;        // ireset_: consecutive resets without progress in between
+  bool badlin_ = false;              // the step comes from the elastic QP
+  bool elastic_stationary_ = false;  // the elastic QP at its largest penalty gave no step
   bool hessian_is_identity_ = true;
   bool pending_test_b_ = false;
-  double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, h4_ = 1.0, t0_ = 0.0, kkt_k_ = 0.0;
+  double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, t0_ = 0.0, kkt_k_ = 0.0;
+  double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set
+  double max_scaled_multiplier_ = 0.0;  // largest |multiplier| of a scaled row seen
   std::chrono::steady_clock::time_point start_time_;
 
-  // Least-violation point (for kInfeasible).
-  Eigen::VectorXd best_x_, best_c_;
-  double best_f_ = 0.0, best_violation_ = 0.0;
-
-  // LSQ workspace, sized in the constructor for the augmented problem (n + 1 unknowns).
+  // LSQ workspace, sized in the constructor (the elastic part on first use).
   linalg::LseiSolver lsei_;
   Eigen::MatrixXd e_, cmat_, gmat_;
   Eigen::VectorXd fvec_, dvec_, hvec_, sol_, lambda_, row_scale_, work_, work2_, q_, lq_;
+  Eigen::MatrixXd elastic_e_, elastic_g_, elastic_c_;
+  Eigen::VectorXd elastic_f_, elastic_h_, elastic_d_;
   mutable Eigen::VectorXd kkt_work_;
 
   SlsqpSummary summary_;

@@ -3,21 +3,27 @@
 // optional logging callback.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
+
+#include "tomp/nlp/callback.hpp"
 
 namespace tomp::nlp {
 
 /// One major SLSQP iteration, reported after its line search accepted a step.
 struct IterationRecord {
-  int iteration = -1;                       ///< major iteration number, 1-based
-  double objective = 0.0;                   ///< f at the accepted point
-  double constraint_violation = 0.0;        ///< sum of violations |c_eq| + max(0, -c_in) there
-  double step_length = 0.0;                 ///< accepted line-search step alpha in (0, 1]
-  double kkt_measure = 0.0;                 ///< KKT measure at the iterate the step started from
-  int line_search_trials = 0;               ///< f/c evaluations of this line search
-  bool inconsistent_linearization = false;  ///< the elastic (delta) QP was used
+  int iteration = -1;      ///< major iteration number, 1-based
+  double objective = 0.0;  ///< f at the accepted point
+  /// Largest violation there (max norm): max_j of |c_j| (equalities) and max(0, -c_j)
+  /// (inequalities); the same norm as SlsqpSummary::max_constraint_violation and the one
+  /// SlsqpOptions::feasibility_tolerance is compared with.
+  double constraint_violation = 0.0;
+  double step_length = 0.0;    ///< accepted line-search step alpha in (0, 1] (of the QP step)
+  double kkt_measure = 0.0;    ///< KKT measure at the iterate the step started from
+  int line_search_trials = 0;  ///< f/c evaluations of this line search
+  /// The linearized constraints were inconsistent and the step came from the elastic
+  /// (l1-penalty) QP, in which every constraint may be relaxed at a cost.
+  bool inconsistent_linearization = false;
 };
 
 /// Options of tomp::nlp::Slsqp and tomp::nlp::minimize. Every field has a default; change
@@ -30,13 +36,13 @@ struct SlsqpOptions {
   /// Maximal number of major iterations (Kraft's ITER), >= 1. Every QP solve counts,
   /// including those repeated after a Hessian reset.
   int max_iterations = 100;
-  /// Feasibility tolerance on the sum of constraint violations (absolute, in the units of c),
-  /// > 0. A point only counts as converged when its violation is below it.
+  /// Feasibility tolerance on the largest constraint violation (max norm, absolute, in the
+  /// units of c), > 0. A point only counts as converged when its violation is below it.
   double feasibility_tolerance = 1e-6;
-  /// Tolerance of the final KKT check, > 0: a stop because f or x no longer changes is only
-  /// accepted when the KKT measure (see SlsqpSummary::kkt_measure) is below it; otherwise the
-  /// iteration continues. It also lets a run that can no longer find a descent direction end
-  /// as converged when the point is a KKT point to this tolerance (slsqp.md §12.2, §12.15).
+  /// Tolerance of the KKT check, > 0. "Converged" needs the KKT measure (see
+  /// SlsqpSummary::kkt_measure) below it, whichever stopping test fired (negligible QP step,
+  /// negligible change of f or x, no descent direction left); a point that fails it is
+  /// never reported as converged (slsqp.md §12.2, §12.15).
   double kkt_tolerance = 1e-4;
   /// Maximal number of f/c evaluations per line search, >= 1 (Kraft: 11; the last trial is
   /// accepted when it still has a finite merit function value).
@@ -62,8 +68,36 @@ struct SlsqpOptions {
   /// Central instead of forward differences in minimize() (2 n instead of n evaluations),
   /// with the relative step finite_difference_step^(2/3) (6.1e-6 for the default).
   bool central_differences = false;
-  /// Called after every major iteration (may be empty). Must not throw.
-  std::function<void(const IterationRecord&)> callback{};
+  /// Relative threshold below which an equality row of the QP counts as linearly dependent
+  /// on the others (pivot of the rank-revealing QR of the scaled rows), > 0. Dependent rows
+  /// are dropped when consistent. minimize() raises it to 100 * finite_difference_step with
+  /// finite differences, whose rows are only that accurate: dependent constraints then do
+  /// not produce huge multipliers of opposite sign from the difference noise.
+  double dependency_tolerance = 1e-10;
+  /// Smallest penalty of the elastic QP per unit of scaled violation, relative to
+  /// max(1, ||grad f||_2), > 0. The elastic QP replaces an inconsistent linearization:
+  /// minimize the QP objective plus rho * (sum of the relaxations of every scaled
+  /// constraint row). rho is at least twice every multiplier seen and grows tenfold (up to
+  /// max_elastic_penalty) until the step achieves a tenth of the reduction of the
+  /// linearized violation that the largest penalty achieves (steering); it never decreases
+  /// during a solve.
+  double elastic_penalty = 1.0;
+  /// Largest elastic penalty, relative to max(1, ||grad f||_2), >= elastic_penalty. When
+  /// even this penalty yields no step that reduces the linearized violation, the point is a
+  /// stationary point of the violation: the solve ends "infeasible" there.
+  double max_elastic_penalty = 1e10;
+  /// Magnitude beyond which a variable without a bound on that side counts as diverging,
+  /// > 0: the solve ends "unbounded" when an accepted iterate exceeds it (or f < -this^2)
+  /// while the objective keeps decreasing. Beyond ~1e15 steps of order 1 are lost in
+  /// rounding, so relative stopping tests would pass spuriously.
+  double divergence_limit = 1e15;
+  /// Smallest line-search step (fraction of the QP step) tried when f or c is not finite at
+  /// the trial points, in (0, 1): the step is halved (nonfinite_step_reduction) down to it
+  /// before B is reset and, with B = I, the solve ends "numerical error".
+  double min_nonfinite_step = 1e-10;
+  /// Called after every accepted step (may be empty); returning CallbackAction::kStop ends
+  /// the solve with status kInterrupted at that iterate. Must not throw.
+  IterationCallback<IterationRecord> callback{};
 
   /// Every problem with these options, one message per bad field (empty when valid).
   std::vector<std::string> validation_errors() const;

@@ -18,8 +18,11 @@ enum class SlsqpStatus {
   kRunning,             ///< the solve has not finished (live summary)
   kConverged,           ///< mode 0: optimality and feasibility tests passed
   kIterationLimit,      ///< mode 9: max_iterations reached
-  kLineSearchFailed,    ///< mode 8: no descent direction after repeated Hessian resets
-  kInfeasible,          ///< mode 4: the linearized constraints stayed incompatible
+  kLineSearchFailed,    ///< mode 8: no descent direction after repeated Hessian resets, at a
+                        ///< point that fails the KKT check
+  kInfeasible,          ///< the elastic QP at its largest penalty finds no step reducing the
+                        ///< violation: x is a stationary point of the violation above the
+                        ///< feasibility tolerance
   kQpIterationLimit,    ///< mode 3: NNLS iteration limit in the QP
   kSingularHessian,     ///< mode 5: singular E = D^1/2 L' in the QP even with B = I
   kSingularEqualities,  ///< mode 6: equality linearization singular and unrecoverable
@@ -27,6 +30,8 @@ enum class SlsqpStatus {
   kNumericalError,      ///< f or c not finite at every trial point of a line search
   kNonFiniteStart,      ///< f or c not finite at the starting point
   kNonFiniteGradient,   ///< gradient or Jacobian not finite at an accepted point
+  kInterrupted,         ///< the callback asked to stop; x is the last accepted iterate
+  kUnbounded,           ///< the iterates diverge (beyond divergence_limit) while f keeps decreasing
 };
 
 /// The enumerator's name without the k, e.g. "Converged".
@@ -41,8 +46,10 @@ struct SlsqpSummary {
   int gradient_evaluations = 0;           ///< gradient/Jacobian evaluations requested by the solver
   int finite_difference_evaluations = 0;  ///< extra f/c evaluations of minimize()'s differences
   int hessian_resets = 0;                 ///< B = I resets, the initial one included
+  int elastic_iterations = 0;             ///< iterations whose step came from the elastic QP
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< f at x
-  /// max_j of |c_j| (equalities) and max(0, -c_j) (inequalities) at x
+  /// max_j of |c_j| (equalities) and max(0, -c_j) (inequalities) at x (the max norm used
+  /// throughout: records, feasibility_tolerance)
   double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
   /// KKT measure at x with the multipliers below: the maximum of
   /// ||x - P(x - grad L)||_inf / max(1, ||grad f||_inf) (P = projection onto the bounds) and
@@ -50,7 +57,7 @@ struct SlsqpSummary {
   double kkt_measure = std::numeric_limits<double>::quiet_NaN();
   double wall_seconds = std::numeric_limits<double>::quiet_NaN();  ///< from start() to the end
   bool start_point_clipped = false;  ///< x0 was outside the bounds and was moved into them
-  Eigen::VectorXd x;                 ///< final point (least-violation point for kInfeasible)
+  Eigen::VectorXd x;                 ///< final point (the last accepted iterate)
   Eigen::VectorXd multipliers;       ///< constraint multipliers r_1..r_m (QP of the last iteration)
   std::vector<IterationRecord> records;  ///< one record per accepted step
 
