@@ -43,8 +43,9 @@ void SolveOptions::validate() const {
   if (rk4_step > 1.0) {
     problems.push_back(fmt::format("rk4_step = {} must not exceed 1 (normalized time)", rk4_step));
   }
-  if (max_iterations < 1) {
-    problems.push_back(fmt::format("max_iterations = {} must be at least 1", max_iterations));
+  if (max_iterations < 0) {
+    problems.push_back(
+        fmt::format("max_iterations = {} must be at least 0 (0: automatic)", max_iterations));
   }
   if (max_ode_steps < 1) {
     problems.push_back(fmt::format("max_ode_steps = {} must be at least 1", max_ode_steps));

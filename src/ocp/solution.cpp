@@ -20,6 +20,12 @@ const char* to_string(SolveStatus status) {
       return "infeasible";
     case SolveStatus::kNumericalError:
       return "numerical_error";
+    case SolveStatus::kInterrupted:
+      return "interrupted";
+    case SolveStatus::kUnbounded:
+      return "unbounded";
+    case SolveStatus::kSubproblemFailed:
+      return "subproblem_failed";
   }
   return "unknown";
 }

@@ -40,21 +40,35 @@ GradientMethod resolve(GradientMethod requested, const Problem& problem) {
   return requested;
 }
 
+// Every SLSQP outcome maps to one backend-neutral status; no default, so that a new
+// SLSQP status is a compile warning here (-Wswitch).
 SolveStatus status_of(nlp::SlsqpStatus status) {
   switch (status) {
     case nlp::SlsqpStatus::kConverged:
       return SolveStatus::kConverged;
     case nlp::SlsqpStatus::kIterationLimit:
       return SolveStatus::kIterationLimit;
+    case nlp::SlsqpStatus::kLineSearchFailed:
+      return SolveStatus::kLineSearchFailed;
     case nlp::SlsqpStatus::kInfeasible:
       return SolveStatus::kInfeasible;
+    case nlp::SlsqpStatus::kInterrupted:
+      return SolveStatus::kInterrupted;
+    case nlp::SlsqpStatus::kUnbounded:
+      return SolveStatus::kUnbounded;
+    case nlp::SlsqpStatus::kQpIterationLimit:
+    case nlp::SlsqpStatus::kSingularHessian:
+    case nlp::SlsqpStatus::kSingularEqualities:
+    case nlp::SlsqpStatus::kRankDeficient:
+      return SolveStatus::kSubproblemFailed;
     case nlp::SlsqpStatus::kNumericalError:
     case nlp::SlsqpStatus::kNonFiniteStart:
     case nlp::SlsqpStatus::kNonFiniteGradient:
+    case nlp::SlsqpStatus::kNotStarted:
+    case nlp::SlsqpStatus::kRunning:
       return SolveStatus::kNumericalError;
-    default:
-      return SolveStatus::kLineSearchFailed;
   }
+  return SolveStatus::kNumericalError;
 }
 
 double violation_of(const Eigen::VectorXd& c, int num_equalities) {
@@ -239,7 +253,8 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   const double sign = problem.maximize() ? -1.0 : 1.0;
   nlp::SlsqpOptions nlp_options;
   nlp_options.accuracy = options.tolerance;
-  nlp_options.max_iterations = options.max_iterations;
+  nlp_options.max_iterations =
+      options.max_iterations > 0 ? options.max_iterations : std::max(200, 3 * tr.num_variables());
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {
@@ -248,12 +263,9 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
                                      .violation = record.constraint_violation,
                                      .step_length = record.step_length,
                                      .kkt = record.kkt_measure,
-                                     .elapsed_seconds = seconds_since(start_time)};
-    solution.history.push_back({progress.iteration,
-                                progress.objective,
-                                progress.violation,
-                                progress.step_length,
-                                progress.kkt});
+                                     .elapsed_seconds = seconds_since(start_time),
+                                     .elastic = record.inconsistent_linearization};
+    solution.history.push_back(progress);
     if (options.log != nullptr) {
       if (progress.iteration == 1) {
         *options.log << fmt::format("{:>5} {:>16} {:>11} {:>9} {:>11} {:>9}\n",
@@ -264,17 +276,16 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
                                     "kkt",
                                     "time/s");
       }
-      *options.log << fmt::format("{:>5} {:>16.9g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}\n",
+      *options.log << fmt::format("{:>5} {:>16.9g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}{}\n",
                                   progress.iteration,
                                   progress.objective,
                                   progress.violation,
                                   progress.step_length,
                                   progress.kkt,
-                                  progress.elapsed_seconds);
+                                  progress.elapsed_seconds,
+                                  progress.elastic ? " elastic" : "");
     }
-    if (options.callback) {
-      options.callback(progress);
-    }
+    return options.callback(progress);
   };
 
   nlp::Slsqp slsqp(tr.num_variables(),
@@ -317,6 +328,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
     solution.message += " (" + failure + ")";
   }
   solution.iterations = summary.iterations;
+  solution.elastic_iterations = summary.elastic_iterations;
   solution.kkt = summary.kkt_measure;
   const Eigen::VectorXd x_final = summary.x.size() > 0 ? summary.x : slsqp.x();
   const Eigen::VectorXd physical = tr.to_physical(x_final);

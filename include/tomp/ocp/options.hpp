@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tomp/nlp.hpp"
+#include "tomp/ocp/iteration.hpp"
 #include "tomp/ode.hpp"
 
 namespace tomp::ocp {
@@ -30,22 +31,14 @@ enum class GradientMethod {
 /// The name of a gradient method ("exact", "forward", "central", "automatic").
 const char* to_string(GradientMethod method);
 
-/// One line of progress, passed to SolveOptions::callback after every SLSQP iteration.
-struct IterationProgress {
-  int iteration = 0;             ///< SLSQP iteration (1-based)
-  double objective = 0.0;        ///< objective as stated (maximized value for maximize)
-  double violation = 0.0;        ///< sum of the constraint violations of the NLP
-  double step_length = 0.0;      ///< line-search step accepted
-  double kkt = 0.0;              ///< KKT measure
-  double elapsed_seconds = 0.0;  ///< wall time since the solve started
-};
-
 /// Options of tomp::ocp::solve.
 struct SolveOptions {
   /// SLSQP accuracy (the paper's ACC): stopping tolerance of the NLP.
   double tolerance = 1e-6;
-  /// SLSQP iteration limit (the paper's ITER).
-  int max_iterations = 200;
+  /// SLSQP iteration limit (the paper's ITER), >= 0. 0 (the default) selects
+  /// max(200, 3 n) for n NLP variables: shooting problems with many knots need more
+  /// iterations than the paper's small grids.
+  int max_iterations = 0;
   /// SLSQP's KKT test: a stop because f or x no longer changes is "converged" only when the
   /// KKT measure is below this (nlp::SlsqpOptions::kkt_tolerance).
   double kkt_tolerance = 1e-4;
@@ -81,8 +74,9 @@ struct SolveOptions {
   /// Compare the chosen gradients with central differences at the starting point before
   /// the solve, reporting the worst entries in Solution::derivative_check.
   bool check_derivatives = false;
-  /// Called after every SLSQP iteration (optional).
-  std::function<void(const IterationProgress&)> callback{};
+  /// Called after every SLSQP iteration (optional). Returning nlp::CallbackAction::kStop
+  /// ends the solve with status kInterrupted and the last accepted iterate.
+  IterationCallback callback{};
   /// When set, one line per iteration is written here (the default logger).
   std::ostream* log = nullptr;
 

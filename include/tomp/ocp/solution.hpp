@@ -10,19 +10,26 @@
 #include <vector>
 
 #include "tomp/control.hpp"
+#include "tomp/ocp/iteration.hpp"
 
 namespace tomp::ocp {
 
-/// How a solve ended.
+/// How a solve ended (backend-neutral; every NLP outcome maps to exactly one).
 enum class SolveStatus {
-  kConverged,         ///< SLSQP met its stopping test
+  kConverged,         ///< feasible and the KKT check passed (kkt_tolerance)
   kIterationLimit,    ///< max_iterations reached
-  kLineSearchFailed,  ///< no descent possible (SLSQP exit 8 and relatives)
-  kInfeasible,        ///< the linearized constraints were incompatible
-  kNumericalError,    ///< NaN/Inf in the model, or the integrator failed at the start
+  kLineSearchFailed,  ///< no descent direction left at a point that fails the KKT check
+  /// A feasibility phase found a local minimum (stationary point) of the constraint
+  /// violation above the feasibility tolerance; the solution holds that point.
+  kInfeasible,
+  kNumericalError,    ///< NaN/Inf in the model, or the integrator failed at every step size
+  kInterrupted,       ///< the callback asked to stop; the solution holds the last iterate
+  kUnbounded,         ///< the iterates diverge while the objective keeps decreasing
+  kSubproblemFailed,  ///< the QP subproblem failed (singular or iteration limit)
 };
 
-/// "converged", "iteration_limit", "line_search_failed", "infeasible", "numerical_error".
+/// "converged", "iteration_limit", "line_search_failed", "infeasible", "numerical_error",
+/// "interrupted", "unbounded", "subproblem_failed".
 const char* to_string(SolveStatus status);
 
 /// The optimal values of one control.
@@ -48,15 +55,6 @@ struct Trajectory {
   std::vector<std::string> control_names;  ///< names of the rows of controls
   Eigen::MatrixXd states;                  ///< states(i, k): state i at time[k]
   Eigen::MatrixXd controls;                ///< controls(i, k): control i at time[k]
-};
-
-/// One SLSQP iteration, as recorded in the history.
-struct IterationRecord {
-  int iteration = 0;
-  double objective = 0.0;
-  double violation = 0.0;
-  double step_length = 0.0;
-  double kkt = 0.0;
 };
 
 /// The a-posteriori check: the optimal controls re-integrated at a tighter tolerance and
@@ -118,6 +116,7 @@ struct Solution {
   double solve_seconds = std::numeric_limits<double>::quiet_NaN();  ///< wall time
   std::string gradient_method;                                      ///< the gradient method used
   std::vector<IterationRecord> history;  ///< one record per SLSQP iteration
+  int elastic_iterations = 0;            ///< iterations whose step came from the elastic QP
 
   SolutionCheck check;               ///< a-posteriori check
   DerivativeCheck derivative_check;  ///< derivative check, when asked for
