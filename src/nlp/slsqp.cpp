@@ -311,16 +311,18 @@ LsqStatus Slsqp::solve_lsq() {
   return LsqStatus::kOk;
 }
 
-LsqStatus Slsqp::solve_elastic(double rho) {
+LsqStatus Slsqp::solve_elastic(double rho, bool quadratic) {
   // The elastic QP (an Sl1QP step, Fletcher 1985): every scaled row gets its own
   // relaxation, t_j >= 0 for an inequality (a d + c + t >= 0) and a pair p_j, q_j >= 0 for an
   // equality (a d + c + p >= 0, -(a d + c) + q >= 0, so p + q >= |a d + c|), priced at rho
   // each. The problem is always feasible (d = 0 with t = violation), and a row that cannot
   // be met (for instance a zero gradient row) is relaxed alone instead of dropping every
   // constraint as Kraft's single factor does. The linear price enters the least-squares form
-  // as 1/2 eps t^2 + rho t with eps = 1e-6 rho: E gets sqrt(eps) and F gets -rho / sqrt(eps)
+  // as 1/2 eps t^2 + rho t with eps = 1e-2 rho: E gets sqrt(eps) and F gets -rho / sqrt(eps)
   // on the relaxation columns, which keeps E triangular and nonsingular; the quadratic part
-  // doubles the price only at a scaled violation of 1e6.
+  // doubles the price only at a scaled violation of 100, and the ratio of the relaxation
+  // part of ||F||^2 to the step part stays ~1e2 rho / ||g||^2 (rho <= 1e4 ||g|| by default),
+  // so that the step keeps about 1e-8 relative accuracy in the least-squares solve.
   const Eigen::Index ne = 2 * meq_ + (m_ - meq_);
   const Eigen::Index nu = n_ + ne;
   const Eigen::Index ng = ne + num_lower_ + num_upper_ + ne;
@@ -334,10 +336,11 @@ LsqStatus Slsqp::solve_elastic(double rho) {
   }
   elastic_e_.setZero();
   fill_factor(elastic_e_, elastic_f_);
-  const double root_eps = 1e-3 * std::sqrt(rho);
+  // The quadratic variant prices 1/2 rho t^2 instead (least-squares relaxation).
+  const double root_eps = quadratic ? std::sqrt(rho) : 0.1 * std::sqrt(rho);
   for (Eigen::Index k = 0; k < ne; ++k) {
     elastic_e_(n_ + k, n_ + k) = root_eps;
-    elastic_f_(n_ + k) = -rho / root_eps;
+    elastic_f_(n_ + k) = quadratic ? 0.0 : -rho / root_eps;
   }
   elastic_g_.setZero();
   Eigen::Index row = 0;
@@ -419,13 +422,31 @@ LsqStatus Slsqp::search_direction() {
   // linearized l1 violation as far as it can be reduced (Byrd, Nocedal and Waltz's
   // steering). No reduction, or no step, means x is a first-order stationary point of the
   // violation.
-  status = solve_elastic(rho_max);
+  const double resolution = options_.accuracy * std::max(1.0, xk_.lpNorm<Eigen::Infinity>());
+  status = solve_elastic(rho_max, false);
   if (status != LsqStatus::kOk) return status;
   const double best = reduction();
-  if (best <= 1e-6 * scaled_violation ||
-      s_.lpNorm<Eigen::Infinity>() <=
-          options_.accuracy * std::max(1.0, xk_.lpNorm<Eigen::Infinity>())) {
-    elastic_stationary_ = true;
+  if (best <= 1e-6 * scaled_violation || s_.lpNorm<Eigen::Infinity>() <= resolution) {
+    // Stationary for the l1 violation, which is flat where dependent rows pull in opposite
+    // directions (a met row and an unmet one with parallel gradients): the squared violation
+    // may still decrease. Its least-squares relaxation (quadratic price) then gives the step;
+    // the penalty weights that follow from its multipliers (proportional to the
+    // relaxations) make it a descent direction of the merit function.
+    double squares = 0.0;
+    for (Eigen::Index j = 0; j < m_; ++j) {
+      const double v = row_scale_(j) * (j < meq_ ? c_(j) : std::min(0.0, c_(j)));
+      squares += v * v;
+    }
+    status = solve_elastic(rho_max, true);
+    if (status != LsqStatus::kOk) return status;
+    double remaining = 0.0;
+    for (Eigen::Index j = 0; j < m_; ++j) {
+      const double lin = c_(j) + a_.row(j).dot(s_);
+      const double v = row_scale_(j) * (j < meq_ ? lin : std::min(0.0, lin));
+      remaining += v * v;
+    }
+    elastic_stationary_ =
+        !(squares - remaining > 1e-6 * squares) || s_.lpNorm<Eigen::Infinity>() <= resolution;
     return LsqStatus::kOk;
   }
   // Then the smallest penalty (above every multiplier seen: exactness of the l1 penalty)
@@ -433,12 +454,12 @@ LsqStatus Slsqp::search_direction() {
   elastic_rho_ =
       std::max({elastic_rho_, options_.elastic_penalty * gscale, 2.0 * max_scaled_multiplier_});
   while (elastic_rho_ < rho_max) {
-    status = solve_elastic(elastic_rho_);
+    status = solve_elastic(elastic_rho_, false);
     if (status != LsqStatus::kOk) return status;
     if (reduction() >= 0.1 * best) return LsqStatus::kOk;
     elastic_rho_ = std::min(10.0 * elastic_rho_, rho_max);
   }
-  return solve_elastic(rho_max);
+  return solve_elastic(rho_max, false);
 }
 
 Request Slsqp::iterate() {
@@ -479,6 +500,8 @@ Request Slsqp::iterate() {
       }
     }
     if (elastic_stationary_) {
+      // The step at a finite penalty depends on B: confirm with B = I before concluding.
+      if (!hessian_is_identity_ && reset_hessian()) continue;
       if (violation_max(c_) > options_.feasibility_tolerance)
         return finish(SlsqpStatus::kInfeasible,
                       fmt::format("the elastic QP at its largest penalty finds no step that "

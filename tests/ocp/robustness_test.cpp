@@ -147,8 +147,7 @@ TEST(OcpRobustness, ZeroGradientRowOfAFinalConditionDoesNotEndTheSolve) {
   EXPECT_TRUE(solution.history.front().elastic);
 }
 
-// Not yet reached (see docs/slsqp.md, "Open failure classes").
-TEST(OcpRobustness, DISABLED_FreeFinalTimeAtItsBoundDoesNotEndTheSolve) {
+TEST(OcpRobustness, FreeFinalTimeAtItsBoundDoesNotEndTheSolve) {
   const auto solution = tomp::ocp::solve(gantry_crane(), file_options(1e-8, 1e-10, 300));
   ASSERT_EQ(solution.status, SolveStatus::kConverged) << solution.brief_report() << "\n"
                                                       << solution.message;

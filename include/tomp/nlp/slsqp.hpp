@@ -105,7 +105,7 @@ class Slsqp {
   bool reset_hessian();
   linalg::LsqStatus search_direction();
   linalg::LsqStatus solve_lsq();
-  linalg::LsqStatus solve_elastic(double rho);
+  linalg::LsqStatus solve_elastic(double rho, bool quadratic);
   void fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorXd> f);
   double violation_sum(const Eigen::VectorXd& c) const;
   double violation_max(const Eigen::VectorXd& c) const;

@@ -84,8 +84,10 @@ struct SlsqpOptions {
   double elastic_penalty = 1.0;
   /// Largest elastic penalty, relative to max(1, ||grad f||_2), >= elastic_penalty. When
   /// even this penalty yields no step that reduces the linearized violation, the point is a
-  /// stationary point of the violation: the solve ends "infeasible" there.
-  double max_elastic_penalty = 1e10;
+  /// stationary point of the violation: the solve ends "infeasible" there (after the same
+  /// outcome with B = I). Larger values cost accuracy of the elastic step (the least-squares
+  /// form of the l1 price is worse conditioned).
+  double max_elastic_penalty = 1e4;
   /// Magnitude beyond which a variable without a bound on that side counts as diverging,
   /// > 0: the solve ends "unbounded" when an accepted iterate exceeds it (or f < -this^2)
   /// while the objective keeps decreasing. Beyond ~1e15 steps of order 1 are lost in
