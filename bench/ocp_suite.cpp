@@ -5,7 +5,8 @@
 // with and without its state constraint. One line per problem: status, objective against the
 // file's verified reference, iterations (elastic ones), evaluations, time; then "N of M
 // within tolerance" and the goal "no problem above 150 iterations".
-// Usage: ocp_suite [--smoke] [directory ...] (default: the source tree's tests/data).
+// Usage: ocp_suite [--smoke] [--log PREFIX] [directory ...] (default: the source tree's
+// tests/data); --log writes the iteration log of the problems whose name starts with PREFIX.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -58,10 +60,13 @@ std::vector<fs::path> problem_files(const std::vector<fs::path>& directories) {
 
 int main(int argc, char** argv) {
   bool smoke = false;
+  std::string log_prefix;
   std::vector<fs::path> directories;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--smoke") == 0) {
       smoke = true;
+    } else if (std::strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
+      log_prefix = argv[++i];
     } else {
       directories.emplace_back(argv[i]);
     }
@@ -111,6 +116,9 @@ int main(int argc, char** argv) {
   int within = 0, bounded = 0;
   for (auto& entry : entries) {
     entry.options.check_solution = false;
+    std::ostringstream log;
+    const bool logged = !log_prefix.empty() && entry.name.rfind(log_prefix, 0) == 0;
+    if (logged) entry.options.log = &log;
     const auto start = std::chrono::steady_clock::now();
     const auto solution = tomp::ocp::solve(entry.problem, entry.options);
     const double seconds =
@@ -130,6 +138,7 @@ int main(int argc, char** argv) {
                solution.gradient_evaluations,
                seconds,
                ok ? "" : "!");
+    if (logged) fmt::print("{}{}\n", log.str(), solution.message);
   }
   fmt::print("{} of {} within tolerance (converged and |objective - reference| <= tolerance)\n",
              within,
