@@ -41,22 +41,24 @@ TEST(SlsqpReliability, UnboundedObjectiveIsNotConverged) {
   EXPECT_FALSE(summary.converged());
 }
 
-// The same equality twice (the second row scaled by 2) with forward differences: the two
-// rows differ only by difference noise, and treating them as independent gave multipliers
-// of +-5.6e6 that "explain" a non-stationary point.
+// A dependent pair of equalities, c and sin(c), with forward differences: the two rows
+// differ only by difference noise, and treating them as independent gave multipliers of
+// +-4.5e28 and "line search failed" at a wrong point (on main before issue 9).
 TEST(SlsqpReliability, DependentEqualitiesWithFiniteDifferencesReachTheOptimum) {
   NlpProblem problem{3, 2, 0, {}, {}, {}, {}};
   problem.functions = [](const V& x, double& f, V& c) {
-    f = std::pow(x(0) - 1.0, 2) + std::pow(x(1) - 2.0, 2) + std::pow(x(2) + 1.0, 2);
-    const double circle = x(0) * x(0) + x(1) * x(1) + x(2) * x(2) - 1.0;
-    c << circle, 2.0 * circle;
+    f = std::pow(x(0) - 2.0, 2) + std::pow(x(1) - 1.0, 2) + x(2) * x(2);
+    const double curve = x(0) * x(0) + x(1) - 1.0;
+    c << curve, std::sin(curve);
     return true;
   };
   const auto summary = minimize(problem, V::Constant(3, 0.5));
   ASSERT_EQ(summary.status, SlsqpStatus::kConverged) << summary.message;
-  // The optimum is the projection of (1, 2, -1) onto the unit sphere.
-  const V target = V{{1.0, 2.0, -1.0}}.normalized();
-  EXPECT_LT((summary.x - target).norm(), 1e-5);
+  // On x1 = 1 - x0^2 the objective is (x0 - 2)^2 + x0^4 + x2^2: x0 solves 2 x0^3 + x0 = 2.
+  const double x0 = summary.x(0);
+  EXPECT_NEAR(2.0 * x0 * x0 * x0 + x0, 2.0, 1e-4);
+  EXPECT_NEAR(summary.x(1), 1.0 - x0 * x0, 1e-6);
+  EXPECT_NEAR(summary.x(2), 0.0, 1e-4);
   EXPECT_LT(summary.multipliers.cwiseAbs().maxCoeff(), 1e3);
 }
 
@@ -95,7 +97,8 @@ TEST(SlsqpReliability, FixedVariableWithFiniteDifferences) {
   EXPECT_EQ(summary.x(1), 0.5);
 }
 
-// x in [0, 1] started at x = 2: the start is clipped into the bounds and the solve goes on.
+// x in [0, 1] started at x = 2: the start is clipped into the bounds and the solve goes on
+// (a guard; the reported "line search failed" was not reproduced through minimize()).
 TEST(SlsqpReliability, StartOutsideTheBoundsIsClipped) {
   for (const double x0 : {2.0, -3.0}) {
     NlpProblem problem{1, 0, 0, V::Zero(1), V::Ones(1), {}, {}};
