@@ -518,8 +518,16 @@ Request Slsqp::iterate() {
     const double gs = g_.dot(s_);
     const double h1 = std::abs(gs) + (r_.cwiseAbs().cwiseProduct(c_.cwiseAbs())).sum();
     const double h2 = violation_max(c_);
+    // Penalty weights. Kraft (Powell 1978) keeps a memory, mu <- max(|r|, (mu + |r|)/2),
+    // so a weight that was once huge (a multiplier of a row with a tiny gradient, up to
+    // 1e13 on the Goddard rocket) decays by halves only, and the negligible violation of
+    // that row, times the weight, rejects every step (the short-step crawl). A consistent
+    // QP takes mu = 1.5 |r| (Han 1977): still mu > |r|, so the step is a descent direction
+    // of the merit function used throughout its line search. Elastic steps keep the memory
+    // (their multipliers are the penalty itself).
     for (Eigen::Index j = 0; j < m_; ++j)
-      mu_(j) = std::max(std::abs(r_(j)), 0.5 * (mu_(j) + std::abs(r_(j))));
+      mu_(j) = badlin_ ? std::max(std::abs(r_(j)), 0.5 * (mu_(j) + std::abs(r_(j))))
+                       : 1.5 * std::abs(r_(j));
     kkt_k_ = kkt_measure();
     const double fscale = std::max(1.0, std::abs(f_));
     if (h1 < options_.accuracy * fscale && h2 < options_.feasibility_tolerance && !badlin_ &&

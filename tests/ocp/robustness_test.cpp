@@ -126,8 +126,7 @@ SolveOptions file_options(double tolerance, double ode_tolerance, int max_iterat
           .communication_points = 41};
 }
 
-// Not yet reached (see docs/slsqp.md, "Open failure classes").
-TEST(OcpRobustness, DISABLED_GoddardRocketConvergesOnlyAtTheOptimum) {
+TEST(OcpRobustness, GoddardRocketConvergesOnlyAtTheOptimum) {
   const auto solution = tomp::ocp::solve(goddard(), file_options(1e-10, 1e-11, 500));
   // Whatever the status, "converged" must mean the optimum (class 5).
   if (solution.converged()) {
@@ -154,8 +153,7 @@ TEST(OcpRobustness, FreeFinalTimeAtItsBoundDoesNotEndTheSolve) {
   EXPECT_NEAR(solution.objective, 4.4173849, 1e-6);
 }
 
-// Not yet reached (see docs/slsqp.md, "Open failure classes").
-TEST(OcpRobustness, DISABLED_ContainerCraneIsNotFalselyConverged) {
+TEST(OcpRobustness, ContainerCraneIsNotFalselyConverged) {
   const auto solution = tomp::ocp::solve(container_crane(), file_options(1e-8, 1e-10, 500));
   if (solution.converged()) {
     EXPECT_LT(solution.kkt, 1e-4);
