@@ -632,6 +632,15 @@ Request Slsqp::after_gradients() {
   y = g_;
   y.noalias() -= a_.transpose() * r_;
   y -= v_;
+  // First update after B = I: scale B = gamma I with gamma = y's / s's first (Shanno and
+  // Phua 1978; Nocedal and Wright eq. 6.20), so that the identity's arbitrary scale (units of
+  // f per squared unit of x) does not persist in the directions the updates have not reached.
+  if (hessian_is_identity_ && options_.scale_initial_hessian) {
+    const double ys = s_.dot(y);
+    const double ss = s_.squaredNorm();
+    if (ys > 0.0 && ss > 0.0 && std::isfinite(ys))
+      ldl_.diagonal().setConstant(std::clamp(ys / ss, 1e-6, 1e6));
+  }
   // q = B s = L D L' s.
   Eigen::VectorXd& q = q_;
   q.noalias() = ldl_.triangularView<Eigen::StrictlyLower>().transpose() * s_;

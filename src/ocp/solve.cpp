@@ -255,6 +255,8 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   nlp_options.accuracy = options.tolerance;
   nlp_options.max_iterations =
       options.max_iterations > 0 ? options.max_iterations : std::max(200, 3 * tr.num_variables());
+  // Shooting variables mix scales (knot values, times): B = I has no meaningful scale here.
+  nlp_options.scale_initial_hessian = true;
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {

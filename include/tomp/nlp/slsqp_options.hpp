@@ -54,6 +54,12 @@ struct SlsqpOptions {
   double min_step_reduction = 0.1;
   /// Step reduction after a trial point where f or c was NaN or Inf, in (0, 1).
   double nonfinite_step_reduction = 0.5;
+  /// Scale B = I by y's / s's (clamped to [1e-6, 1e6]) before the first BFGS update after
+  /// every reset (Shanno and Phua), instead of keeping the identity's scale. Off by default
+  /// (Kraft's behaviour; on the HS set it costs 4 more gradient evaluations in total); the
+  /// optimal-control driver switches it on, where the identity's scale is arbitrary (knot
+  /// values beside times) and it brings all 54 starts of Table I to the optimum.
+  bool scale_initial_hessian = false;
   /// Hessian resets (B = I) allowed before the relaxed convergence test decides, >= 1. The
   /// initial B = I counts (Kraft: 5).
   int max_hessian_resets = 5;
