@@ -72,6 +72,18 @@ KnotGrid KnotGrid::from_points(std::vector<double> points) {
                       points[i - 1]));
     }
   }
+  for (std::size_t i = 1; i < size; ++i) {
+    if (points[i] - points[i - 1] < kMinSpacing) {
+      throw InvalidArgument(
+          fmt::format("control grid: interval {} [{}, {}] is too short: length {:.3g} < {:g} "
+                      "(merge the two knots or space them further apart)",
+                      i - 1,
+                      points[i - 1],
+                      points[i],
+                      points[i] - points[i - 1],
+                      kMinSpacing));
+    }
+  }
   if (points.back() != 1.0) {
     throw InvalidArgument(
         fmt::format("control grid: point {} (the last) is {}, expected 1 (grids are in "

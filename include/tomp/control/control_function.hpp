@@ -41,7 +41,8 @@ class ControlFunction {
  public:
   /// The control on `grid` with the given interpolation and values: for kConstant value i is
   /// u on [s_i, s_{i+1}) (K - 1 values), otherwise value k is u(s_k) (K values).
-  /// Throws tomp::InvalidArgument if values.size() != num_values(grid, interpolation).
+  /// Throws tomp::InvalidArgument if values.size() != num_values(grid, interpolation) or
+  /// interpolation is not one of the Interpolation values.
   ControlFunction(KnotGrid grid, Interpolation interpolation, std::span<const Scalar> values)
       : grid_(std::move(grid)), interpolation_(interpolation) {
     allocate();
@@ -133,8 +134,9 @@ class ControlFunction {
   }
 
   /// The coefficients (c0 ... c_degree) of interval `interval` in tau = s - s_i; 1, 2 or 4 of
-  /// them for kConstant, kLinear, kCubic.
-  std::span<const Scalar> coefficients(int interval) const noexcept {
+  /// them for kConstant, kLinear, kCubic. Precondition: 0 <= interval < grid().num_intervals()
+  /// (checked by TOMP_ASSERT only).
+  std::span<const Scalar> coefficients(int interval) const {
     TOMP_ASSERT(interval >= 0 && interval < grid_.num_intervals());
     return {coefficients_.data() + stride() * interval, static_cast<std::size_t>(stride())};
   }
@@ -153,6 +155,12 @@ class ControlFunction {
   }
 
   void allocate() {
+    if (to_string(interpolation_) == "unknown") {
+      // stride() and compute_coefficients() would take it for a cubic without a spline system.
+      throw InvalidArgument(
+          "control: interpolation = " + std::to_string(static_cast<int>(interpolation_)) +
+          " is not an Interpolation (constant, linear, cubic)");
+    }
     const auto n = static_cast<std::size_t>(control::num_values(grid_, interpolation_));
     values_.assign(n, Scalar(0.0));
     coefficients_.assign(static_cast<std::size_t>(stride() * grid_.num_intervals()), Scalar(0.0));

@@ -29,9 +29,16 @@ class KnotGrid {
   /// Interval lookup on a uniform grid is O(1).
   static KnotGrid uniform(int num_knots);
 
+  /// Shortest interval a grid may have, in normalized time. Slopes of linear and cubic pieces
+  /// divide by the spacing (1 / 5e-324 overflows to inf and the controls become NaN), and the
+  /// integrator steps exactly onto every knot, which needs room above its step floor of a few
+  /// eps; 1e-12 keeps four orders of magnitude of room on both counts.
+  static constexpr double kMinSpacing = 1e-12;
+
   /// A grid with the given knots. Preconditions (each violation throws tomp::InvalidArgument
   /// naming the problem and the index of the offending point): at least 2 points, all finite,
-  /// points[0] == 0, points.back() == 1, strictly increasing. Points that are exactly the
+  /// points[0] == 0, points.back() == 1, strictly increasing with every interval at least
+  /// kMinSpacing long. Points that are exactly the
   /// uniform knots i / (K - 1) give a uniform grid (O(1) lookup).
   static KnotGrid from_points(std::vector<double> points);
 
@@ -41,8 +48,9 @@ class KnotGrid {
   /// Number of intervals K - 1 (>= 1).
   int num_intervals() const noexcept { return num_knots_ - 1; }
 
-  /// Knot s_i. Precondition: 0 <= i < num_knots() (checked by TOMP_ASSERT only).
-  double knot(int i) const noexcept {
+  /// Knot s_i. Precondition: 0 <= i < num_knots() (checked by TOMP_ASSERT only, which throws
+  /// InternalError: this and the lookups below are therefore not noexcept).
+  double knot(int i) const {
     TOMP_ASSERT(i >= 0 && i < num_knots_);
     return data_[i];
   }
@@ -53,7 +61,7 @@ class KnotGrid {
   }
 
   /// Length h_i = s_{i+1} - s_i of interval i. Precondition: 0 <= i < num_intervals().
-  double spacing(int i) const noexcept { return knot(i + 1) - knot(i); }
+  double spacing(int i) const { return knot(i + 1) - knot(i); }
 
   /// Whether the knots are exactly i / (K - 1).
   bool is_uniform() const noexcept { return uniform_; }
@@ -61,7 +69,7 @@ class KnotGrid {
   /// The index i of the interval with s in [s_i, s_{i+1}); the last interval is closed at 1,
   /// so interval(1.0) == num_intervals() - 1. A value s < 0 (or NaN) gives 0 and s > 1 gives
   /// the last interval. O(1) on uniform grids, O(log K) (binary search) otherwise.
-  int interval(double s) const noexcept {
+  int interval(double s) const {
     const int last = num_knots_ - 2;  // index of the last interval
     if (!(s >= data_[1])) {
       return 0;  // s < s_1, below the grid, or NaN

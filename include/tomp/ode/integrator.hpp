@@ -63,10 +63,16 @@ class Integrator {
   using State = Eigen::Matrix<Scalar, Size, 1>;
 
   /// An integrator of the given method. size: the state size n >= 1 (must equal Size when
-  /// Size is fixed). Throws InvalidArgument for invalid options (see
-  /// IntegratorOptions::validate) or Method::kRk4 without options.fixed_step > 0.
+  /// Size is fixed). Throws InvalidArgument for a method outside the Method enum, invalid
+  /// options (see IntegratorOptions::validate) or Method::kRk4 without
+  /// options.fixed_step > 0.
   Integrator(Method method, const IntegratorOptions& options, int size = Size)
       : method_(method), options_(options), n_(size) {
+    if (order_of(method) == 0) {
+      // Every dispatch below switches over the enum; an unnamed value would integrate nothing.
+      throw InvalidArgument("Integrator: method = " + std::to_string(static_cast<int>(method)) +
+                            " is not a Method (rk4, rkf45, dopri5, dop853)");
+    }
     if (size < 1 || (Size != Eigen::Dynamic && size != Size)) {
       throw InvalidArgument("Integrator: size " + std::to_string(size) +
                             (Size == Eigen::Dynamic ? std::string(", expected >= 1")
@@ -571,6 +577,12 @@ class Integrator {
     const double t_start = t_;
     const double length = t_end - t_start;
     const double count = std::max(1.0, std::ceil(length / h_fixed * (1.0 - 1e-12)));
+    // More steps than the budget allows fail at once; the test comes before the conversion
+    // to long, which overflows (undefined) for counts like 1 / 1e-300.
+    const long used = stats_.num_accepted_steps + stats_.num_rejected_steps;
+    if (!(count <= static_cast<double>(options_.max_steps - used)) || !(count < 0x1p62)) {
+      return IntegrationStatus::kTooManySteps;
+    }
     const auto num_steps = static_cast<long>(count);
     for (long step = 1; step <= num_steps; ++step) {
       if (stats_.num_accepted_steps + stats_.num_rejected_steps >= options_.max_steps) {

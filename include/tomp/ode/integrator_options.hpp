@@ -47,6 +47,8 @@ struct IntegratorOptions {
   /// > 0: take fixed steps instead of adaptive ones: the interval up to each breakpoint is
   /// divided into the fewest equal steps not longer than fixed_step (no error control, no
   /// rejections). Required (> 0) for Method::kRk4, which has no error estimate. 0: adaptive.
+  /// When an interval needs more fixed steps than max_steps leaves, the call fails at once
+  /// with kTooManySteps (nothing integrated).
   double fixed_step = 0.0;
   /// Safety factor of the step-size controller (Hairer's SAFE), in (0, 1).
   double safety = 0.9;

@@ -31,10 +31,11 @@ enum class Method {
   kDop853,
 };
 
-/// "rk4", "rkf45", "dopri5" or "dop853".
+/// "rk4", "rkf45", "dopri5" or "dop853"; "unknown" for a value outside the enum.
 std::string_view to_string(Method method) noexcept;
 
-/// Order of the propagated solution of a method (4, 5, 5, 8).
+/// Order of the propagated solution of a method (4, 5, 5, 8); 0 for a value outside the enum
+/// (which is how the Integrator recognizes one).
 int order_of(Method method) noexcept;
 
 namespace tableaus {
