@@ -3,8 +3,11 @@
 #include "evaluator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <system_error>
 #include <thread>
 
 namespace tomp::ocp::detail {
@@ -26,7 +29,8 @@ Evaluator::Evaluator(const Transcription& transcription,
     dual_ =
         std::make_unique<Simulator<GradientDual>>(transcription, options, options.ode_tolerance);
   }
-  const int threads = std::max(1, options.threads);
+  // More threads than variables would idle: each thread differentiates whole variables.
+  const int threads = std::clamp(options.threads, 1, std::max(1, transcription.num_variables()));
   for (int i = 0; i < threads; ++i) {
     perturbed_.push_back(
         std::make_unique<Simulator<double>>(transcription, options, options.ode_tolerance));
@@ -156,52 +160,76 @@ bool Evaluator::difference_gradients(bool central,
 
   const int threads = static_cast<int>(perturbed_.size());
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
+  // An exception of a model function (a bounds-checked access, or the user's own) must not
+  // escape a std::thread (std::terminate): each share catches it with the variable it was
+  // differentiating; the others stop early, and after the join the caller rethrows the one
+  // of the lowest variable.
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  std::vector<int> error_variable(static_cast<std::size_t>(threads), n);
+  std::atomic<bool> stop{false};
   auto work = [&](int thread) {
     Simulator<double>& simulator = *perturbed_[static_cast<std::size_t>(thread)];
     Eigen::VectorXd c_plus, c_minus;
-    for (int j = thread; j < n; j += threads) {
-      const double h = std::max(delta, std::abs(nominal_x_[j]) * delta);
-      const bool up_ok = nominal_x_[j] + h <= tr.upper()[j];
-      const bool down_ok = nominal_x_[j] - h >= tr.lower()[j];
-      auto evaluate = [&](double step, double& f, Eigen::VectorXd& c) {
-        Eigen::VectorXd x = nominal_x_;
-        x[j] += step;
-        const auto status =
-            complete_runs
-                ? simulator.run(tr.to_physical(x), &steps_)
-                : simulator.run_from(tr.to_physical(x), steps_, tr.first_influence(j), nominal_);
-        if (!status.ok) {
-          failures[static_cast<std::size_t>(thread)] = status.message;
-          return false;
+    for (int j = thread; j < n && !stop.load(std::memory_order_relaxed); j += threads) {
+      try {
+        const double h = std::max(delta, std::abs(nominal_x_[j]) * delta);
+        const bool up_ok = nominal_x_[j] + h <= tr.upper()[j];
+        const bool down_ok = nominal_x_[j] - h >= tr.lower()[j];
+        auto evaluate = [&](double step, double& f, Eigen::VectorXd& c) {
+          Eigen::VectorXd x = nominal_x_;
+          x[j] += step;
+          const auto status =
+              complete_runs
+                  ? simulator.run(tr.to_physical(x), &steps_)
+                  : simulator.run_from(tr.to_physical(x), steps_, tr.first_influence(j), nominal_);
+          if (!status.ok) {
+            failures[static_cast<std::size_t>(thread)] = status.message;
+            return false;
+          }
+          f = simulator.objective();
+          simulator.constraints(c);
+          return true;
+        };
+        double f_plus = 0.0, f_minus = 0.0;
+        if (central && up_ok && down_ok) {
+          if (!evaluate(h, f_plus, c_plus) || !evaluate(-h, f_minus, c_minus)) return;
+          g[j] = (f_plus - f_minus) / (2.0 * h);
+          jacobian.col(j) = (c_plus - c_minus) / (2.0 * h);
+        } else {
+          // One-sided, away from a bound the perturbation would cross.
+          const double step = up_ok ? h : -h;
+          if (!evaluate(step, f_plus, c_plus)) return;
+          g[j] = (f_plus - f_) / step;
+          jacobian.col(j) = (c_plus - c_) / step;
         }
-        f = simulator.objective();
-        simulator.constraints(c);
-        return true;
-      };
-      double f_plus = 0.0, f_minus = 0.0;
-      if (central && up_ok && down_ok) {
-        if (!evaluate(h, f_plus, c_plus) || !evaluate(-h, f_minus, c_minus)) return;
-        g[j] = (f_plus - f_minus) / (2.0 * h);
-        jacobian.col(j) = (c_plus - c_minus) / (2.0 * h);
-      } else {
-        // One-sided, away from a bound the perturbation would cross.
-        const double step = up_ok ? h : -h;
-        if (!evaluate(step, f_plus, c_plus)) return;
-        g[j] = (f_plus - f_) / step;
-        jacobian.col(j) = (c_plus - c_) / step;
+      } catch (...) {
+        errors[static_cast<std::size_t>(thread)] = std::current_exception();
+        error_variable[static_cast<std::size_t>(thread)] = j;
+        stop = true;
+        return;
       }
     }
   };
-  if (threads == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (int thread = 0; thread < threads; ++thread) {
-      pool.emplace_back(work, thread);
+  // Share 0 runs on the caller's thread. When the system refuses a thread, the shares
+  // without one run there too: the results are the same, only later.
+  std::vector<std::thread> pool;
+  int started = 1;
+  try {
+    for (; started < threads; ++started) {
+      pool.emplace_back(work, started);
     }
-    for (auto& t : pool) {
-      t.join();
-    }
+  } catch (const std::system_error&) {
+  }
+  work(0);
+  for (int thread = started; thread < threads; ++thread) {
+    work(thread);
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  const auto first_error = std::min_element(error_variable.begin(), error_variable.end());
+  if (*first_error < n) {
+    std::rethrow_exception(errors[static_cast<std::size_t>(first_error - error_variable.begin())]);
   }
   for (const auto& failure : failures) {
     if (!failure.empty()) {

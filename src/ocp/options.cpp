@@ -35,7 +35,10 @@ void SolveOptions::validate() const {
     }
   };
   positive("tolerance", tolerance);
-  positive("ode_tolerance", ode_tolerance);
+  if (!(ode_tolerance > 0.0 && ode_tolerance < 1.0)) {
+    // rtol = atol = ode_tolerance; a relative tolerance of 1 or more controls nothing.
+    problems.push_back(fmt::format("ode_tolerance = {} must be in (0, 1)", ode_tolerance));
+  }
   positive("rk4_step", rk4_step);
   positive("integral_tolerance", integral_tolerance);
   positive("kkt_tolerance", kkt_tolerance);
@@ -49,8 +52,29 @@ void SolveOptions::validate() const {
   if (max_ode_steps < 1) {
     problems.push_back(fmt::format("max_ode_steps = {} must be at least 1", max_ode_steps));
   }
-  if (threads < 1) {
-    problems.push_back(fmt::format("threads = {} must be at least 1", threads));
+  if (ode::order_of(integrator) == 0) {
+    problems.push_back(
+        fmt::format("integrator = {} is not an ode::Method (rk4, rkf45, dopri5, "
+                    "dop853)",
+                    static_cast<int>(integrator)));
+  } else if (integrator == ode::Method::kRk4 && rk4_step > 0.0 && max_ode_steps >= 1 &&
+             1.0 / rk4_step > static_cast<double>(max_ode_steps)) {
+    // RK4 steps through [0, 1] in at least 1 / rk4_step steps; more than the budget can
+    // never succeed (and 1 / 1e-21 does not even fit the step counter).
+    problems.push_back(
+        fmt::format("rk4_step = {} needs about {:.3g} steps per simulation, more "
+                    "than max_ode_steps = {}: raise rk4_step or max_ode_steps",
+                    rk4_step,
+                    1.0 / rk4_step,
+                    max_ode_steps));
+  }
+  if (std::string(to_string(gradients)) == "unknown") {
+    problems.push_back(
+        fmt::format("gradients = {} is not a GradientMethod (exact, forward, central, automatic)",
+                    static_cast<int>(gradients)));
+  }
+  if (threads < 1 || threads > kMaxThreads) {
+    problems.push_back(fmt::format("threads = {} must be in [1, {}]", threads, kMaxThreads));
   }
   if (communication_points < 2) {
     problems.push_back(

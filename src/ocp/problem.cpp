@@ -15,6 +15,12 @@ namespace tomp::ocp {
 namespace {
 
 control::KnotGrid grid_of(const ControlOptions& options, const std::string& name) {
+  if (control::to_string(options.order) == "unknown") {
+    throw InvalidArgument(
+        fmt::format("control '{}': order = {} is not an Interpolation (constant, linear, cubic)",
+                    name,
+                    static_cast<int>(options.order)));
+  }
   try {
     if (!options.grid.empty()) {
       return control::KnotGrid::from_points(options.grid);
@@ -39,6 +45,38 @@ void check_bounds(std::vector<std::string>& problems,
 void check_scale(std::vector<std::string>& problems, const std::string& what, double scale) {
   if (!(scale >= 0.0) || !std::isfinite(scale)) {
     problems.push_back(fmt::format("{}: scale {} must be positive (or kAutoScale)", what, scale));
+  }
+}
+
+// A handle from another problem (or made up) would index past the end of a list.
+void check_handle(const char* function, const char* type, int index, std::size_t count) {
+  if (index < 0 || static_cast<std::size_t>(index) >= count) {
+    throw InvalidArgument(fmt::format(
+        "{}: {}{{{}}} does not exist (the problem has {} of them)", function, type, index, count));
+  }
+}
+
+void check_finite_guess(std::vector<std::string>& problems, const std::string& what, double v) {
+  if (!std::isfinite(v)) {
+    problems.push_back(fmt::format("{} is {}, expected a finite number", what, v));
+  }
+}
+
+// A fixed value that violates the state's own bounds makes the problem infeasible whatever
+// the controls.
+void check_fixed_value(std::vector<std::string>& problems,
+                       const StateDefinition& state,
+                       const char* which,
+                       double value,
+                       double lower,
+                       double upper) {
+  if (std::isfinite(value) && (value < lower || value > upper)) {
+    problems.push_back(fmt::format("state '{}': fixed {} value {} lies outside its bounds [{}, {}]",
+                                   state.name,
+                                   which,
+                                   value,
+                                   lower,
+                                   upper));
   }
 }
 
@@ -81,28 +119,34 @@ Event Problem::add_event(double time) {
 }
 
 void Problem::set_initial_time(Parameter p) {
+  check_handle("set_initial_time", "Parameter", p.index, parameters_.size());
   const int i = p.index;
   set_initial_time([i](const auto& parameters) { return parameters[i]; });
 }
 
 void Problem::set_final_time(Parameter p) {
+  check_handle("set_final_time", "Parameter", p.index, parameters_.size());
   const int i = p.index;
   set_final_time([i](const auto& parameters) { return parameters[i]; });
 }
 
 void Problem::set_control_guess(Control c, std::vector<double> values) {
+  check_handle("set_control_guess", "Control", c.index, controls_.size());
   controls_.at(static_cast<std::size_t>(c.index)).options.guess_values = std::move(values);
 }
 
 void Problem::set_parameter_guess(Parameter p, double value) {
+  check_handle("set_parameter_guess", "Parameter", p.index, parameters_.size());
   parameters_.at(static_cast<std::size_t>(p.index)).options.guess = value;
 }
 
 void Problem::set_initial_guess(State s, double value) {
+  check_handle("set_initial_guess", "State", s.index, states_.size());
   states_.at(static_cast<std::size_t>(s.index)).options.initial_guess = value;
 }
 
 void Problem::set_control_grid(Control c, control::KnotGrid grid) {
+  check_handle("set_control_grid", "Control", c.index, controls_.size());
   auto& control = controls_.at(static_cast<std::size_t>(c.index));
   control.grid = std::move(grid);
   control.options.grid.assign(control.grid.knots().begin(), control.grid.knots().end());
@@ -137,6 +181,13 @@ void Problem::validate() const {
   if (!mayer_ && !lagrange_) {
     problems.emplace_back("no objective: call set_mayer_cost and/or set_lagrange_cost");
   }
+  const bool free_initial_state =
+      std::any_of(states_.begin(), states_.end(), [](const auto& s) { return !s.options.initial; });
+  if (!states_.empty() && controls_.empty() && parameters_.empty() && !free_initial_state) {
+    problems.emplace_back(
+        "nothing to optimize: the problem has no control, no parameter and no free initial "
+        "state");
+  }
   for (const auto& state : states_) {
     const auto& o = state.options;
     check_bounds(problems, "state '" + state.name + "' path bounds", o.lower, o.upper);
@@ -145,13 +196,19 @@ void Problem::validate() const {
                    "state '" + state.name + "' free initial value",
                    o.initial_lower,
                    o.initial_upper);
+      check_finite_guess(problems, "state '" + state.name + "': initial guess", o.initial_guess);
     } else if (!std::isfinite(*o.initial)) {
       problems.push_back(
           fmt::format("state '{}': initial value {} is not finite", state.name, *o.initial));
+    } else {
+      check_fixed_value(problems, state, "initial", *o.initial, o.lower, o.upper);
+      check_fixed_value(problems, state, "initial", *o.initial, o.initial_lower, o.initial_upper);
     }
     if (o.final && !std::isfinite(*o.final)) {
       problems.push_back(
           fmt::format("state '{}': final value {} is not finite", state.name, *o.final));
+    } else if (o.final) {
+      check_fixed_value(problems, state, "final", *o.final, o.lower, o.upper);
     }
   }
   for (const auto& control : controls_) {
@@ -159,6 +216,14 @@ void Problem::validate() const {
     check_bounds(problems, "control '" + control.name + "'", o.lower, o.upper);
     check_scale(problems, "control '" + control.name + "'", o.scale);
     const int count = control::num_values(control.grid, o.order);
+    if (o.guess_values.empty()) {
+      check_finite_guess(problems, "control '" + control.name + "': guess", o.guess);
+    }
+    for (std::size_t k = 0; k < o.guess_values.size(); ++k) {
+      check_finite_guess(problems,
+                         fmt::format("control '{}': guess value {}", control.name, k),
+                         o.guess_values[k]);
+    }
     if (!o.guess_values.empty() && static_cast<int>(o.guess_values.size()) != count) {
       problems.push_back(fmt::format("control '{}': {} guess values, expected {} ({} knots, {})",
                                      control.name,
@@ -202,10 +267,27 @@ void Problem::validate() const {
       problems.push_back(fmt::format("path constraint '{}': scale must be positive", p.name));
     }
   }
-  if (!initial_time_.is_free() && !final_time_.is_free() &&
-      !(final_time_.value > initial_time_.value)) {
+  const bool fixed_horizon = !initial_time_.is_free() && !final_time_.is_free();
+  if (fixed_horizon && !(final_time_.value > initial_time_.value)) {
     problems.push_back(fmt::format(
         "final time {} must exceed initial time {}", final_time_.value, initial_time_.value));
+  }
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    // A free event time is checked by each simulation (it may move with the parameters).
+    const auto& event = events_[k];
+    if (event.is_free()) {
+      continue;
+    }
+    if (!std::isfinite(event.value)) {
+      problems.push_back(fmt::format("event {}: time {} is not finite", k, event.value));
+    } else if (fixed_horizon &&
+               (event.value < initial_time_.value || event.value > final_time_.value)) {
+      problems.push_back(fmt::format("event {}: time {} lies outside [a, b] = [{}, {}]",
+                                     k,
+                                     event.value,
+                                     initial_time_.value,
+                                     final_time_.value));
+    }
   }
   detail::throw_if_any("invalid optimal-control problem", problems);
 }

@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "tomp/ad/scalar.hpp"
 #include "tomp/assert.hpp"
@@ -28,12 +30,32 @@ ode::IntegratorOptions integrator_options(const SolveOptions& options, double to
   return result;
 }
 
+// The marked NaN that fills dz before every call of the dynamics: an entry that still holds
+// exactly these bits afterwards was not written (or only read: NaN payloads propagate through
+// arithmetic). The model's own NaN (how it signals failure) has other bits.
+constexpr std::uint64_t kUnwrittenBits = 0x7ff8'0000'dead'0001;
+
+// Runs a user model function. An InvalidArgument from it (a bounds-checked access of
+// model_functions.hpp, or the user's own) is thrown again with the function's name in front;
+// other exceptions pass unchanged. The name is formatted only on that error path.
+template <class F>
+auto call_model(const char* kind, const std::string* name, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(fmt::format("model function {}{}: {}",
+                                      kind,
+                                      name != nullptr ? " '" + *name + "'" : std::string(),
+                                      e.what()));
+  }
+}
+
 template <class T>
-T time_of(const TimeDefinition& time, const Vector<T>& parameters) {
+T time_of(const TimeDefinition& time, const ModelVector<T>& parameters, const char* kind) {
   if (!time.is_free()) {
     return T(time.value);
   }
-  return time.function.get<T>()(parameters);
+  return call_model(kind, nullptr, [&] { return time.function.get<T>()(parameters); });
 }
 
 template <class T>
@@ -56,6 +78,9 @@ Simulator<T>::Simulator(const Transcription& transcription,
       num_augmented_(transcription.num_augmented_states()) {
   const auto& problem = *problem_;
   parameters_.resize(static_cast<Eigen::Index>(problem.parameters().size()));
+  for (std::size_t k = 0; k < problem.events().size(); ++k) {
+    event_states_.emplace_back("event_states", num_states_);
+  }
   y0_.resize(num_augmented_);
   z_work_.resize(num_states_);
   dz_work_.resize(num_states_);
@@ -63,7 +88,6 @@ Simulator<T>::Simulator(const Transcription& transcription,
   raw_.resize(static_cast<Eigen::Index>(transcription.raw_constraints().size()));
   event_s_.resize(problem.events().size());
   event_times_.resize(problem.events().size());
-  event_states_.assign(problem.events().size(), Vector<T>(num_states_));
   integrator_.set_recording(true);
 }
 
@@ -83,8 +107,8 @@ void Simulator<T>::unpack(const Vector<T>& x) {
     }
   }
   parameters_ = x.segment(tr.parameter_offset(), parameters_.size());
-  a_ = time_of(problem.initial_time(), parameters_);
-  h_ = time_of(problem.final_time(), parameters_) - a_;
+  a_ = time_of(problem.initial_time(), parameters_, "initial time");
+  h_ = time_of(problem.final_time(), parameters_, "final time") - a_;
   const auto& states = problem.states();
   y0_.setZero();
   for (int i = 0; i < num_states_; ++i) {
@@ -92,7 +116,7 @@ void Simulator<T>::unpack(const Vector<T>& x) {
     y0_[i] = variable >= 0 ? x[variable] : T(*states[static_cast<std::size_t>(i)].options.initial);
   }
   for (std::size_t k = 0; k < problem.events().size(); ++k) {
-    event_times_[k] = time_of(problem.events()[k], parameters_);
+    event_times_[k] = time_of(problem.events()[k], parameters_, "event time");
     event_s_[k] = (event_times_[k] - a_) / h_;
   }
 }
@@ -107,11 +131,17 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
     u_work_[static_cast<Eigen::Index>(c)] = controls_[c].value_in_interval(intervals[c], s);
   }
   z_work_ = y.head(num_states_);
-  problem.dynamics().template get<T>()(t_work_, z_work_, u_work_, parameters_, dz_work_);
+  dz_work_.setConstant(T(std::bit_cast<double>(kUnwrittenBits)));
+  call_model("dynamics", nullptr, [&] {
+    problem.dynamics().template get<T>()(t_work_, z_work_, u_work_, parameters_, dz_work_);
+  });
+  check_dynamics_output();
   dy.head(num_states_) = h_ * dz_work_;
   if (tr.lagrange_state() >= 0) {
     dy[tr.lagrange_state()] =
-        h_ * problem.lagrange_cost().template get<T>()(t_work_, z_work_, u_work_, parameters_);
+        h_ * call_model("Lagrange cost", nullptr, [&] {
+          return problem.lagrange_cost().template get<T>()(t_work_, z_work_, u_work_, parameters_);
+        });
   }
   const auto& paths = problem.path_constraints();
   for (std::size_t p = 0; p < paths.size(); ++p) {
@@ -119,7 +149,9 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
     if (state < 0) {
       continue;
     }
-    const T value = paths[p].function.template get<T>()(t_work_, z_work_, u_work_, parameters_);
+    const T value = call_model("path constraint", &paths[p].name, [&] {
+      return paths[p].function.template get<T>()(t_work_, z_work_, u_work_, parameters_);
+    });
     T violation(0.0);
     const T below = paths[p].options.lower - value;
     const T above = value - paths[p].options.upper;
@@ -130,12 +162,57 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
 }
 
 template <class T>
+void Simulator<T>::check_dynamics_output() const {
+  if (dz_work_.size() != num_states_) {
+    throw InvalidArgument(fmt::format(
+        "model function dynamics: dz was resized to size {}; it must keep its size {} (one "
+        "entry per state)",
+        dz_work_.size(),
+        num_states_));
+  }
+  for (Eigen::Index i = 0; i < num_states_; ++i) {
+    if (std::bit_cast<std::uint64_t>(value_of(dz_work_.coeff(i))) == kUnwrittenBits) {
+      throw InvalidArgument(
+          fmt::format("model function dynamics: dz[{}] (state '{}') was not written; set every "
+                      "entry of dz on every call",
+                      i,
+                      problem_->states()[static_cast<std::size_t>(i)].name));
+    }
+  }
+}
+
+template <class T>
+SimulationStatus Simulator<T>::check_events() const {
+  // An event outside [a, b] would be sampled at the clamped time while its first-order term
+  // uses the true one: inconsistent values and gradients. A free event time that leaves the
+  // horizon is a failed simulation (the line search backtracks); a fixed one is caught by
+  // Problem::validate. The slack allows τ = b computed through a different expression.
+  constexpr double kSlack = 1e-12;
+  for (std::size_t k = 0; k < event_s_.size(); ++k) {
+    const double s = value_of(event_s_[k]);
+    if (!(s >= -kSlack && s <= 1.0 + kSlack)) {
+      return {false,
+              fmt::format("event {} at t = {} lies outside [a, b] = [{}, {}]",
+                          k,
+                          value_of(event_times_[k]),
+                          value_of(a_),
+                          value_of(a_ + h_)),
+              0.0};
+    }
+  }
+  return {};
+}
+
+template <class T>
 SimulationStatus Simulator<T>::run(const Vector<T>& x,
                                    const std::vector<double>* replay,
                                    const std::vector<double>& extra_samples) {
   unpack(x);
   if (!(value_of(h_) > 0.0)) {
     return {false, fmt::format("the time horizon b - a = {} is not positive", value_of(h_)), 0.0};
+  }
+  if (auto status = check_events(); !status.ok) {
+    return status;
   }
   plan_samples(extra_samples);
   const auto status = integrate(replay, 0, nullptr);
@@ -148,6 +225,9 @@ SimulationStatus Simulator<T>::run_from(const Vector<T>& x,
                                         int first_breakpoint,
                                         const Simulator<double>& nominal) {
   unpack(x);
+  if (auto status = check_events(); !status.ok) {
+    return status;
+  }
   plan_samples({});
   // From the start nothing is taken from the nominal run (the seeded variables may move
   // the initial state or the event times). A later start means control knot values only,
@@ -239,7 +319,14 @@ SimulationStatus Simulator<T>::integrate(const std::vector<double>* replay,
       while (replay_end < replay->size() && (*replay)[replay_end] < end) {
         ++replay_end;
       }
-      TOMP_ASSERT(replay_end < replay->size() && (*replay)[replay_end] == end);
+      // Always checked: reading past the replay would be undefined behaviour.
+      if (!(replay_end < replay->size() && (*replay)[replay_end] == end)) {
+        throw InternalError(
+            fmt::format("internal error: the replayed step sequence does not end on breakpoint "
+                        "{} (s = {})",
+                        k + 1,
+                        end));
+      }
       const std::span<const double> steps(replay->data() + replay_index,
                                           replay_end + 1 - replay_index);
       replay_index = replay_end + 1;
@@ -302,7 +389,8 @@ void Simulator<T>::evaluate_outputs() {
       // z(τ) at the sampled value part s̄ of the event time, plus the first-order term
       // z'(s̄)·(s_τ − s̄): exact first derivatives when τ depends on the parameters.
       const auto k = static_cast<std::size_t>(-1 - slot);
-      Vector<T> state = column.head(num_states_);
+      ModelVector<T> state("event_states", num_states_);
+      state = column.head(num_states_);
       if constexpr (!std::is_same_v<T, double>) {
         const double s = requests_[r].s;
         const auto& breakpoints = tr.breakpoints();
@@ -320,8 +408,10 @@ void Simulator<T>::evaluate_outputs() {
     }
   }
 
-  const Vector<T> initial = y0_.head(num_states_);
-  const Vector<T> final_states = y_.head(num_states_);
+  ModelVector<T> initial("initial_states", num_states_);
+  initial = y0_.head(num_states_);
+  ModelVector<T> final_states("final_states", num_states_);
+  final_states = y_.head(num_states_);
   const Endpoints<T> end{.initial_time = a_,
                          .final_time = a_ + h_,
                          .initial_states = initial,
@@ -331,7 +421,8 @@ void Simulator<T>::evaluate_outputs() {
                          .event_states = event_states_};
   objective_ = T(0.0);
   if (problem.mayer_cost()) {
-    objective_ += problem.mayer_cost().template get<T>()(end);
+    objective_ += call_model(
+        "Mayer cost", nullptr, [&] { return problem.mayer_cost().template get<T>()(end); });
   }
   if (tr.lagrange_state() >= 0) {
     objective_ += y_[tr.lagrange_state()];
@@ -345,10 +436,12 @@ void Simulator<T>::evaluate_outputs() {
     const auto& raw = raws[i];
     T& value = raw_[static_cast<Eigen::Index>(i)];
     switch (raw.kind) {
-      case RawKind::kBoundary:
-        value = problem.boundary_constraints()[static_cast<std::size_t>(raw.source)]
-                    .function.template get<T>()(end);
-        break;
+      case RawKind::kBoundary: {
+        const auto& boundary = problem.boundary_constraints()[static_cast<std::size_t>(raw.source)];
+        value = call_model("boundary constraint", &boundary.name, [&] {
+          return boundary.function.template get<T>()(end);
+        });
+      } break;
       case RawKind::kFinalState:
         value = final_states[raw.source];
         break;
@@ -374,8 +467,10 @@ T Simulator<T>::path_value(int p, double s, const Eigen::Ref<const Vector<T>>& y
   }
   z_work_ = y.head(num_states_);
   t_work_ = a_ + h_ * s;
-  return problem_->path_constraints()[static_cast<std::size_t>(p)].function.template get<T>()(
-      t_work_, z_work_, u_work_, parameters_);
+  const auto& path = problem_->path_constraints()[static_cast<std::size_t>(p)];
+  return call_model("path constraint", &path.name, [&] {
+    return path.function.template get<T>()(t_work_, z_work_, u_work_, parameters_);
+  });
 }
 
 template <class T>

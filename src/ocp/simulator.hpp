@@ -98,6 +98,8 @@ class Simulator {
                              int first_breakpoint,
                              const Simulator<double>* nominal);
   SimulationStatus finish(const std::vector<double>& extra_samples);
+  SimulationStatus check_events() const;
+  void check_dynamics_output() const;
   void rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy);
   void evaluate_outputs();
 
@@ -109,14 +111,14 @@ class Simulator {
 
   // The current run.
   std::vector<control::ControlFunction<T>> controls_;
-  Vector<T> parameters_;
+  ModelVector<T> parameters_{"p"};
   T a_{0.0};
   T h_{1.0};
   Vector<T> y0_;
   Vector<T> y_;
   std::vector<T> event_s_;      // normalized event times
   std::vector<T> event_times_;  // absolute event times
-  std::vector<Vector<T>> event_states_;
+  std::vector<ModelVector<T>> event_states_;
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> fixed_states_;  // per fixed sample
   Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> extra_states_;  // per extra sample
   std::vector<Request> requests_;
@@ -128,9 +130,10 @@ class Simulator {
   Vector<T> raw_;
   long rhs_evaluations_ = 0;
 
-  // Work vectors of the right-hand side (no allocation per call).
+  // Work vectors of the right-hand side (no allocation per call); bounds-checked, and dz is
+  // filled with a marked NaN before each call so that an entry the model forgets is caught.
   T t_work_{0.0};
-  Vector<T> z_work_, u_work_, dz_work_;
+  ModelVector<T> z_work_{"z"}, u_work_{"u"}, dz_work_{"dz"};
 };
 
 extern template class Simulator<double>;

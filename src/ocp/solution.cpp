@@ -76,6 +76,9 @@ std::string Solution::full_report() const {
   out += fmt::format("objective:                {:.12g}\n", objective);
   out += fmt::format("max constraint violation: {:.3e}\n", max_constraint_violation);
   out += fmt::format("KKT measure:              {:.3e}\n", kkt);
+  for (const auto& warning : warnings) {
+    out += fmt::format("warning:                  {}\n", warning);
+  }
   out += fmt::format("time interval:            [{:.10g}, {:.10g}]\n", initial_time, final_time);
   for (const auto& p : parameters) {
     out += fmt::format("parameter {:<14} {:.12g}\n", p.name + ":", p.value);

@@ -232,6 +232,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
 
   Solution solution;
   solution.gradient_method = to_string(method);
+  solution.warnings = tr.warnings();
   if (options.check_derivatives) {
     solution.derivative_check = compare_derivatives(tr, evaluator, tr.guess());
   }

@@ -53,13 +53,19 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
     for (int k = 0; k < count; ++k) {
       const double guess =
           opt.guess_values.empty() ? opt.guess : opt.guess_values[static_cast<std::size_t>(k)];
-      add_variable(fmt::format("{}[{}]", control.name, k), opt.lower, opt.upper, guess, scale);
+      add_variable(fmt::format("{}[{}]", control.name, k),
+                   fmt::format("control '{}': guess value {}", control.name, k),
+                   opt.lower,
+                   opt.upper,
+                   guess,
+                   scale);
     }
   }
   parameter_offset_ = static_cast<int>(scale_list_.size());
   for (const auto& parameter : problem.parameters()) {
     const auto& opt = parameter.options;
     add_variable(parameter.name,
+                 fmt::format("parameter '{}': guess", parameter.name),
                  opt.lower,
                  opt.upper,
                  opt.guess,
@@ -72,7 +78,12 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
       continue;
     }
     initial_variable_.push_back(static_cast<int>(scale_list_.size()));
-    add_variable(state.name + "(a)", opt.initial_lower, opt.initial_upper, opt.initial_guess, 1.0);
+    add_variable(state.name + "(a)",
+                 fmt::format("state '{}': initial guess", state.name),
+                 opt.initial_lower,
+                 opt.initial_upper,
+                 opt.initial_guess,
+                 1.0);
   }
   const auto n = static_cast<Eigen::Index>(scale_list_.size());
   scale_ = Eigen::Map<const Eigen::VectorXd>(scale_list_.data(), n);
@@ -196,12 +207,28 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
   row_raw_.insert(row_raw_.end(), inequality_raw.begin(), inequality_raw.end());
 }
 
-void Transcription::add_variable(
-    std::string name, double lower, double upper, double guess, double scale) {
+void Transcription::add_variable(std::string name,
+                                 const std::string& guess_label,
+                                 double lower,
+                                 double upper,
+                                 double guess,
+                                 double scale) {
   names_.push_back(std::move(name));
   lower_list_.push_back(lower);
   upper_list_.push_back(upper);
-  guess_list_.push_back(std::clamp(guess, lower, upper));
+  const double start = std::clamp(guess, lower, upper);
+  if (start != guess) {
+    // SLSQP starts inside the bounds; the user hears of the move (Solution::warnings).
+    warnings_.push_back(
+        fmt::format("{} = {} lies outside its bounds [{}, {}]; the solve starts "
+                    "from {}",
+                    guess_label,
+                    guess,
+                    lower,
+                    upper,
+                    start));
+  }
+  guess_list_.push_back(start);
   scale_list_.push_back(scale);
 }
 

@@ -97,12 +97,20 @@ class Transcription {
   /// Index of the accumulator of path constraint p (kIntegral), or -1.
   int integral_state(int p) const { return integral_state_[static_cast<std::size_t>(p)]; }
 
+  /// One message per guess that lay outside its bounds and was moved onto them.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
   /// Unscaled (physical) NLP vector from a scaled one, and back.
   Eigen::VectorXd to_physical(const Eigen::VectorXd& x) const { return x.cwiseProduct(scale_); }
   Eigen::VectorXd to_scaled(const Eigen::VectorXd& x) const { return x.cwiseQuotient(scale_); }
 
  private:
-  void add_variable(std::string name, double lower, double upper, double guess, double scale);
+  void add_variable(std::string name,
+                    const std::string& guess_label,
+                    double lower,
+                    double upper,
+                    double guess,
+                    double scale);
   void add_rows(int raw, const ConstraintBounds& bounds);
 
   const Problem* problem_;
@@ -122,6 +130,7 @@ class Transcription {
   int num_augmented_ = 0;
   int lagrange_state_ = -1;
   std::vector<int> integral_state_;
+  std::vector<std::string> warnings_;
 };
 
 /// Equally spaced points on [0, 1].

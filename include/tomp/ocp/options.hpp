@@ -54,19 +54,24 @@ struct SolveOptions {
   double feasibility_tolerance = 1e-6;
   /// Integrator (DOPRI5 by default; RK4 runs with fixed steps of rk4_step in normalized time).
   ode::Method integrator = ode::Method::kDopri5;
-  /// Integrator relative and absolute tolerance (rtol = atol).
+  /// Integrator relative and absolute tolerance (rtol = atol), in (0, 1).
   double ode_tolerance = 1e-8;
   /// Step of RK4 in normalized time s ∈ [0, 1] (each control interval is stepped through
-  /// in at least one step).
+  /// in at least one step). In (0, 1], and 1 / rk4_step must not exceed max_ode_steps.
   double rk4_step = 1e-3;
   /// Maximum integrator steps per simulation.
   long max_ode_steps = 200000;
   /// Gradient method; see GradientMethod.
   GradientMethod gradients = GradientMethod::kAutomatic;
   /// Threads for finite-difference gradients (independent perturbations in parallel;
-  /// results are identical to the serial run). 1: serial. User functions must then be
-  /// safe to call concurrently.
+  /// results are identical to the serial run). 1: serial; at most kMaxThreads. No more
+  /// threads are started than there are NLP variables, and when the system refuses a
+  /// thread its share runs on the calling thread. User functions must then be safe to call
+  /// concurrently. An exception thrown by a user function on a worker thread is caught
+  /// there and rethrown from solve() on the calling thread, as in a serial run.
   int threads = 1;
+  /// Upper bound of threads.
+  static constexpr int kMaxThreads = 256;
   /// Default communication grid size for path constraints and state bounds.
   int communication_points = 41;
   /// Samples of the returned trajectory (equally spaced, plus every control knot).

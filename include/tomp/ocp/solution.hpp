@@ -119,6 +119,10 @@ struct Solution {
   std::string gradient_method;                                      ///< the gradient method used
   std::vector<IterationRecord> history;  ///< one record per SLSQP iteration
 
+  /// Things the solve changed about the input without failing, one sentence each: a guess
+  /// outside its bounds, moved onto them before the start.
+  std::vector<std::string> warnings;
+
   SolutionCheck check;               ///< a-posteriori check
   DerivativeCheck derivative_check;  ///< derivative check, when asked for
 
