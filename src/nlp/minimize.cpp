@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "tomp/error.hpp"
@@ -18,9 +20,31 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A marked NaN fills f and c before each call: an entry that keeps exactly these bits was
+// not written by `functions` (uninitialized memory before: "converged" in release builds).
+constexpr std::uint64_t kUnwrittenBits = 0x7ff8'0000'dead'0002;
+
 bool evaluate(const NlpProblem& problem, const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
-  c.resize(problem.num_equalities + problem.num_inequalities);
+  const Eigen::Index m = problem.num_equalities + problem.num_inequalities;
+  const double unwritten = std::bit_cast<double>(kUnwrittenBits);
+  c.setConstant(m, unwritten);
+  f = unwritten;
   const bool ok = problem.functions(x, f, c);
+  if (c.size() != m) {
+    throw InvalidArgument(fmt::format(
+        "problem.functions: c was resized to size {}; it must keep its size {}", c.size(), m));
+  }
+  if (ok) {
+    if (std::bit_cast<std::uint64_t>(f) == kUnwrittenBits) {
+      throw InvalidArgument("problem.functions: f was not written");
+    }
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (std::bit_cast<std::uint64_t>(c(j)) == kUnwrittenBits) {
+        throw InvalidArgument(fmt::format(
+            "problem.functions: c[{}] was not written; set all {} constraint values", j, m));
+      }
+    }
+  }
   if (!ok) f = kNaN;
   return ok && std::isfinite(f) && c.allFinite();
 }

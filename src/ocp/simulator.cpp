@@ -135,8 +135,17 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
   call_model("dynamics", nullptr, [&] {
     problem.dynamics().template get<T>()(t_work_, z_work_, u_work_, parameters_, dz_work_);
   });
-  check_dynamics_output();
-  dy.head(num_states_) = h_ * dz_work_;
+  // The check of dz rides on the copy into dy: one pass, the error reports out of line.
+  if (dz_work_.size() != num_states_) [[unlikely]] {
+    report_dynamics_output();
+  }
+  for (Eigen::Index i = 0; i < num_states_; ++i) {
+    const T& value = dz_work_.coeff(i);
+    if (std::bit_cast<std::uint64_t>(value_of(value)) == kUnwrittenBits) [[unlikely]] {
+      report_dynamics_output();
+    }
+    dy.coeffRef(i) = h_ * value;
+  }
   if (tr.lagrange_state() >= 0) {
     dy[tr.lagrange_state()] =
         h_ * call_model("Lagrange cost", nullptr, [&] {
@@ -162,7 +171,7 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
 }
 
 template <class T>
-void Simulator<T>::check_dynamics_output() const {
+void Simulator<T>::report_dynamics_output() const {
   if (dz_work_.size() != num_states_) {
     throw InvalidArgument(fmt::format(
         "model function dynamics: dz was resized to size {}; it must keep its size {} (one "
@@ -179,6 +188,7 @@ void Simulator<T>::check_dynamics_output() const {
                       problem_->states()[static_cast<std::size_t>(i)].name));
     }
   }
+  throw InternalError("internal error: report_dynamics_output found nothing to report");
 }
 
 template <class T>

@@ -99,7 +99,8 @@ class Simulator {
                              const Simulator<double>* nominal);
   SimulationStatus finish(const std::vector<double>& extra_samples);
   SimulationStatus check_events() const;
-  void check_dynamics_output() const;
+  // Throws the InvalidArgument for a resized dz or an entry the dynamics did not write.
+  [[noreturn, gnu::cold, gnu::noinline]] void report_dynamics_output() const;
   void rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy);
   void evaluate_outputs();
 
