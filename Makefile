@@ -3,7 +3,7 @@
 JOBS ?= $(shell nproc)
 WERROR := $(if $(CI),-DTOMP_WERROR=ON,)
 
-.PHONY: all deps build demo test bench sanitize debug format clean
+.PHONY: all deps build demo test bench sanitize debug fuzz format clean
 
 all: build
 
@@ -27,6 +27,13 @@ sanitize: deps
 	cmake --preset asan $(WERROR)
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)
+
+# libFuzzer targets (clang): each runs FUZZ_SECONDS from its corpus in tests/fuzz/data.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build build/fuzz -j $(JOBS)
+	fuzz/run.sh build/fuzz $(FUZZ_SECONDS)
 
 debug: deps
 	cmake --preset debug

@@ -8,7 +8,10 @@ target_compile_options(tomp_warnings INTERFACE
   $<$<BOOL:${TOMP_WERROR}>:-Werror>)
 if(TOMP_SANITIZE)
   # Applied to every target of this build (library, tests, tools) so the runtime is consistent.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # float-cast-overflow is not part of GCC's -fsanitize=undefined; a double -> integer
+  # conversion out of range (a step count of 1 / 1e-300) is undefined behaviour we test for.
+  set(tomp_sanitizers address,undefined,float-cast-overflow)
+  add_compile_options(-fsanitize=${tomp_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${tomp_sanitizers} -fno-sanitize-recover=all)
   add_compile_definitions(TOMP_ENABLE_ASSERTS=1)
 endif()

@@ -146,12 +146,26 @@ TEST(OcpReliability, DegenerateControlGridIsRejectedWithTheControlName) {
   }
 }
 
+TEST(OcpReliability, InvalidInterpolationValueNamesTheControl) {
+  Problem problem;
+  try {
+    problem.add_control("u", {.order = static_cast<tomp::control::Interpolation>(7)});
+    FAIL() << "order 7 accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_TRUE(contains(e.what(), "control 'u': order = 7 is not an Interpolation")) << e.what();
+  }
+}
+
 TEST(OcpReliability, FixedEventOutsideTheHorizonIsAnInputError) {
   Problem problem = base();
   problem.add_event(5.0);
   const auto message = error_of(problem);
   EXPECT_TRUE(contains(message, "event 0")) << message;
   EXPECT_TRUE(contains(message, "[0, 1]")) << message;
+  Problem not_finite = base();
+  not_finite.add_event(NAN);
+  EXPECT_TRUE(contains(error_of(not_finite), "event 0: time nan is not finite"))
+      << error_of(not_finite);
 }
 
 TEST(OcpReliability, FreeEventLeavingTheHorizonIsAFailedSimulation) {
