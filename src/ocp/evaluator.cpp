@@ -213,6 +213,7 @@ bool Evaluator::difference_gradients(bool central,
   // Share 0 runs on the caller's thread. When the system refuses a thread, the shares
   // without one run there too: the results are the same, only later.
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));  // only the thread constructor may throw
   int started = 1;
   try {
     for (; started < threads; ++started) {
