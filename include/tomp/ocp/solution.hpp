@@ -155,6 +155,10 @@ struct Solution {
   std::vector<IterationRecord> history;  ///< one record per SLSQP iteration
   int elastic_iterations = 0;            ///< iterations whose step came from the elastic QP
 
+  /// Things the solve changed about the input without failing, one sentence each: a guess
+  /// outside its bounds, moved onto them before the start.
+  std::vector<std::string> warnings;
+
   SolutionCheck check;               ///< a-posteriori check
   DerivativeCheck derivative_check;  ///< derivative check, when asked for
 
