@@ -97,8 +97,8 @@ const std::vector<Entry>& entries() {
         });
     add("max_iterations",
         Type::kInteger,
-        "200",
-        "SLSQP iteration limit (ITER)",
+        "200; OCP: max(200, 3 n)",
+        "SLSQP iteration limit (ITER); the OCP default grows with the n NLP variables",
         true,
         true,
         [](const OptionValue& v, detail::OptionTargets& o) {
