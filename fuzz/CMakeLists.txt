@@ -4,10 +4,11 @@
 # target for a bounded time (fuzz/run.sh). The library sources are compiled here once more
 # with the fuzzer's coverage instrumentation and the sanitizers.
 #
-# Targets: slsqp (random small dense NLPs). The expression parser and the problem-file loader
-# get theirs once src/model and src/loader exist: add `tomp_add_fuzzer(<name>)` with
-# fuzz/<name>_fuzz.cpp and list the name in fuzz/run.sh; their regression corpora go to
-# tests/fuzz/data/<name>/ and a replay test beside tests/fuzz/corpus_test.cpp.
+# Targets: slsqp (random small dense NLPs), expression (parser, checker, compiler and tape
+# evaluation of one expression), loader (parse_problem_file on arbitrary text). Another target:
+# add `tomp_add_fuzzer(<name>)` with fuzz/<name>_fuzz.cpp and list the name in fuzz/run.sh;
+# its regression corpus goes to tests/fuzz/data/<name>/ with a replay test in
+# tests/fuzz/corpus_test.cpp.
 cmake_minimum_required(VERSION 3.25)
 project(tomp_fuzz VERSION 0.1.0 LANGUAGES CXX)
 
@@ -42,3 +43,5 @@ function(tomp_add_fuzzer name)
 endfunction()
 
 tomp_add_fuzzer(slsqp)
+tomp_add_fuzzer(expression)
+tomp_add_fuzzer(loader)

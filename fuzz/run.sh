@@ -9,7 +9,7 @@ build="$1"
 seconds="${2:-60}"
 root="$(cd "$(dirname "$0")/.." && pwd)"
 status=0
-for name in slsqp; do  # add parser and loader here when their targets exist
+for name in slsqp expression loader; do
   mkdir -p "$build/corpus/$name" "$build/artifacts"
   echo "== fuzzing $name for $seconds s"
   "$build/${name}_fuzz" -max_total_time="$seconds" -print_final_stats=1 \

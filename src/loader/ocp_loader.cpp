@@ -5,10 +5,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 #include "loaders.hpp"
 #include "tape_functions.hpp"
+#include "tomp/loader/limits.hpp"
 #include "tomp/ocp/problem.hpp"
+#include "tomp/ocp/size_estimate.hpp"
 
 namespace tomp::loader::detail {
 
@@ -60,6 +63,21 @@ class OcpLoader final : public EventRegistry {
       problem_.validate();
     } catch (const InvalidArgument& error) {
       fail_invalid(source_, error);
+    }
+    // The dense QP's memory, known before any solve would allocate it (issue 12). A
+    // problem the transcription rejects (e.g. nothing to optimize) has no size; the solve
+    // reports that error in its own words, as before.
+    std::optional<ocp::SizeEstimate> size;
+    try {
+      size = ocp::estimate_size(problem_, file.options);
+    } catch (const InvalidArgument&) {
+    }
+    if (size) {
+      try {
+        ocp::check_size(*size, file.options.max_memory_mb);
+      } catch (const InvalidArgument& error) {
+        fail_invalid(source_, error);
+      }
     }
     file.problem = std::move(problem_);
     return file;
@@ -253,6 +271,15 @@ class OcpLoader final : public EventRegistry {
           fail(
               source_, join_key(key, "knots"), fmt::format("must be at least 2, got {}", n), knots);
         }
+        if (n > kMaxGridPoints) {
+          fail(source_,
+               join_key(key, "knots"),
+               fmt::format("{} knots exceed the limit of {} (a dense SLSQP handles a few "
+                           "thousand variables)",
+                           n,
+                           kMaxGridPoints),
+               knots);
+        }
         options.knots = static_cast<int>(n);
       }
       if (const toml::node* grid = entry.get("grid")) {
@@ -261,6 +288,15 @@ class OcpLoader final : public EventRegistry {
           fail(source_,
                join_key(key, "grid"),
                fmt::format("expected an array of numbers, got {}", type_name(*grid)),
+               grid);
+        }
+        if (static_cast<long>(values->size()) > kMaxGridPoints) {
+          fail(source_,
+               join_key(key, "grid"),
+               fmt::format("{} knots exceed the limit of {} (a dense SLSQP handles a few "
+                           "thousand variables)",
+                           values->size(),
+                           kMaxGridPoints),
                grid);
         }
         for (std::size_t i = 0; i < values->size(); ++i) {
@@ -461,6 +497,12 @@ class OcpLoader final : public EventRegistry {
         const long n = read_integer(source_, *points, key + ".points");
         if (n < 2) {
           fail(source_, key + ".points", fmt::format("must be at least 2, got {}", n), points);
+        }
+        if (n > kMaxGridPoints) {
+          fail(source_,
+               key + ".points",
+               fmt::format("{} points exceed the limit of {}", n, kMaxGridPoints),
+               points);
         }
         options.points = static_cast<int>(n);
       }

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "options.hpp"
+#include "tomp/loader/limits.hpp"
 #include "tomp/ode/methods.hpp"
 
 namespace tomp::loader {
@@ -57,6 +58,13 @@ std::string positive(double x) {
 
 std::string at_least(long x, long minimum) {
   return x >= minimum ? "" : fmt::format("must be at least {}, got {}", minimum, x);
+}
+
+// A count in [minimum, maximum]; `why` says what the upper limit protects.
+std::string in_range(long x, long minimum, long maximum, std::string_view why) {
+  if (x < minimum) return at_least(x, minimum);
+  if (x > maximum) return fmt::format("{} exceeds the limit of {} ({})", x, maximum, why);
+  return "";
 }
 
 int to_int(long x) {
@@ -188,7 +196,8 @@ const std::vector<Entry>& entries() {
         true,
         false,
         [](const OptionValue& v, detail::OptionTargets& o) {
-          if (auto e = at_least(v.integer, 2); !e.empty()) return e;
+          if (auto e = in_range(v.integer, 2, kMaxGridPoints, "points of a grid"); !e.empty())
+            return e;
           o.ocp->communication_points = to_int(v.integer);
           return std::string();
         });
@@ -199,8 +208,21 @@ const std::vector<Entry>& entries() {
         true,
         false,
         [](const OptionValue& v, detail::OptionTargets& o) {
-          if (auto e = at_least(v.integer, 2); !e.empty()) return e;
+          if (auto e = in_range(v.integer, 2, kMaxGridPoints, "points of a grid"); !e.empty())
+            return e;
           o.ocp->output_points = to_int(v.integer);
+          return std::string();
+        });
+    add("max_memory_mb",
+        Type::kNumber,
+        "2048",
+        "largest estimated SLSQP workspace (MiB) a solve may start with; raise it on a big "
+        "machine",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (!(v.number > 0.0)) return fmt::format("must be positive, got {}", v.number);
+          o.ocp->max_memory_mb = v.number;
           return std::string();
         });
     add("threads",
@@ -210,7 +232,12 @@ const std::vector<Entry>& entries() {
         true,
         false,
         [](const OptionValue& v, detail::OptionTargets& o) {
-          if (auto e = at_least(v.integer, 1); !e.empty()) return e;
+          if (auto e = in_range(v.integer,
+                                1,
+                                ocp::SolveOptions::kMaxThreads,
+                                "more threads than that only contend for the cores");
+              !e.empty())
+            return e;
           o.ocp->threads = to_int(v.integer);
           return std::string();
         });
@@ -308,7 +335,10 @@ const std::vector<Entry>& entries() {
         true,
         false,
         [](const OptionValue& v, detail::OptionTargets& o) {
-          if (auto e = at_least(v.integer, 1); !e.empty()) return e;
+          if (auto e = in_range(
+                  v.integer, 1, kMaxCheckRefinement, "the check's grids grow by this factor");
+              !e.empty())
+            return e;
           o.ocp->check_refinement = to_int(v.integer);
           return std::string();
         });

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <string>
@@ -53,6 +54,14 @@ Node make_node(Node::Kind kind, int column) {
   node.kind = kind;
   node.column = column;
   return node;
+}
+
+std::string too_deep(int depth) {
+  return fmt::format(
+      "expression nested more than {} levels deep (got {}; the limit keeps the "
+      "parser's recursion bounded: split it with [definitions])",
+      kMaxExpressionDepth,
+      depth);
 }
 
 class Parser {
@@ -149,10 +158,29 @@ class Parser {
 
   Node binary(Node::Kind kind, Node left, Node right, int column) {
     Node node = make_node(kind, column);
+    node.height = 1 + std::max(left.height, right.height);
     node.children.push_back(std::move(left));
     node.children.push_back(std::move(right));
+    check_height(node);
     return node;
   }
+
+  // A chain a+b+c+... grows the tree without recursing here, but every later stage
+  // recurses over it.
+  void check_height(const Node& node) const {
+    if (node.height > kMaxExpressionDepth) fail(node.column, too_deep(node.height));
+  }
+
+  // Counts one level of the parser's own recursion; the guard undoes it on return.
+  struct Nesting {
+    explicit Nesting(Parser& parser, int column) : p(parser) {
+      if (++p.nesting_ > kMaxExpressionDepth) p.fail(column, too_deep(p.nesting_));
+    }
+    ~Nesting() { --p.nesting_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+    Parser& p;
+  };
 
   Node sum() {
     Node left = product();
@@ -186,11 +214,14 @@ class Parser {
   Node signed_operand(Operand operand) {
     const bool negate = token_.text == "-";
     const int column = token_.column;
+    const Nesting nesting(*this, column);
     next();
     Node inner = operand();
     if (!negate) return inner;
     Node node = make_node(Node::Kind::kNegate, column);
+    node.height = 1 + inner.height;
     node.children.push_back(std::move(inner));
+    check_height(node);
     return node;
   }
 
@@ -198,6 +229,7 @@ class Parser {
     Node base = primary();
     if (is_operator("^")) {
       const int column = token_.column;
+      const Nesting nesting(*this, column);
       next();
       return binary(Node::Kind::kPower, std::move(base), exponent(), column);
     }
@@ -227,6 +259,7 @@ class Parser {
           return node;
         }
         const int open = token_.column;
+        const Nesting nesting(*this, open);
         next();
         Node call = make_node(Node::Kind::kCall, token.column);
         call.name = token.text;
@@ -241,10 +274,15 @@ class Parser {
         }
         if (!is_operator(")")) missing_parenthesis(open);
         next();
+        for (const Node& argument : call.children) {
+          call.height = std::max(call.height, 1 + argument.height);
+        }
+        check_height(call);
         return call;
       }
       case Token::Kind::kOperator: {
         if (token.text == "(") {
+          const Nesting nesting(*this, token.column);
           next();
           Node inner = sum();
           if (!is_operator(")")) missing_parenthesis(token.column);
@@ -270,15 +308,34 @@ class Parser {
   std::string_view text_;
   std::size_t pos_ = 0;
   Token token_;
+  int nesting_ = 0;  // current depth of the recursive productions (Nesting)
 };
 
 }  // namespace
 
 Expression parse_expression(std::string_view text, std::string_view file, std::string_view key) {
   Expression expression;
-  expression.text = std::string(text);
   expression.file = std::string(file);
   expression.key = std::string(key);
+  if (text.size() > kMaxExpressionLength) {
+    // The message quotes only the start: the whole text would drown it.
+    std::string message;
+    if (!file.empty()) message += fmt::format("{}: ", file);
+    if (!key.empty()) message += fmt::format("{}: ", key);
+    message += fmt::format(
+        "expression of {} characters exceeds the limit of {} (split it with [definitions]) "
+        "in \"{}...\"",
+        text.size(),
+        kMaxExpressionLength,
+        text.substr(0, 40));
+    throw ParseError(message,
+                     SourceLocation{.file = expression.file,
+                                    .key = expression.key,
+                                    .line = 0,
+                                    .column = 1,
+                                    .excerpt = std::string(text.substr(0, 40))});
+  }
+  expression.text = std::string(text);
   Parser parser(expression);
   expression.root = parser.parse();
   return expression;

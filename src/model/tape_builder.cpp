@@ -219,6 +219,23 @@ Value TapeBuilder::compile(const Expression& expression, const Node& node, const
 Value TapeBuilder::compile_node(const Expression& expression,
                                 const Node& node,
                                 const Scope& scope) {
+  struct Depth {
+    int& depth;
+    ~Depth() { --depth; }
+  } depth{++depth_};
+  if (depth_ > kMaxCompileDepth) {
+    std::string chain;
+    for (const std::string& name : stack_names_) {
+      if (name.empty()) continue;
+      chain += chain.empty() ? name : " -> " + name;
+    }
+    throw error(expression,
+                node.column,
+                fmt::format("expression nested more than {} levels deep through the definitions "
+                            "{} (the limit keeps the compiler's recursion bounded)",
+                            kMaxCompileDepth,
+                            chain.size() > 200 ? chain.substr(0, 200) + "..." : chain));
+  }
   switch (node.kind) {
     case Node::Kind::kNumber:
       return constant(node.number);

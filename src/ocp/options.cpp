@@ -85,6 +85,9 @@ void SolveOptions::validate() const {
         fmt::format("gradients = {} is not a GradientMethod (exact, forward, central, automatic)",
                     static_cast<int>(gradients)));
   }
+  if (!(max_memory_mb > 0.0)) {
+    problems.push_back(fmt::format("max_memory_mb = {} must be positive", max_memory_mb));
+  }
   if (threads < 1 || threads > kMaxThreads) {
     problems.push_back(fmt::format("threads = {} must be in [1, {}]", threads, kMaxThreads));
   }

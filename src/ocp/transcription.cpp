@@ -254,6 +254,8 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
   for (const auto& row : inequality_rows_) inequality_raw.push_back(row.raw);
   row_raw_ = equality_raw;
   row_raw_.insert(row_raw_.end(), inequality_raw.begin(), inequality_raw.end());
+  // Before any workspace of the NLP's size exists (issue 12: 5000 knots silently took 3 GB).
+  check_size(estimate_size(*this), options.max_memory_mb);
 }
 
 void Transcription::add_variable(std::string name,

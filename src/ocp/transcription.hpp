@@ -12,6 +12,7 @@
 
 #include "tomp/ocp/options.hpp"
 #include "tomp/ocp/problem.hpp"
+#include "tomp/ocp/size_estimate.hpp"
 
 namespace tomp::ocp::detail {
 
@@ -135,5 +136,8 @@ class Transcription {
 
 /// Equally spaced points on [0, 1].
 std::vector<double> uniform_points(int count);
+
+/// The NLP sizes of `tr` and SLSQP's workspace estimate for them (size_estimate.cpp).
+SizeEstimate estimate_size(const Transcription& tr);
 
 }  // namespace tomp::ocp::detail

@@ -11,6 +11,8 @@
 #include <iterator>
 #include <vector>
 
+#include "fuzz/expression_case.hpp"
+#include "fuzz/loader_case.hpp"
 #include "fuzz/slsqp_case.hpp"
 
 namespace {
@@ -36,6 +38,24 @@ TEST(FuzzCorpus, SlsqpCasesHoldEveryInvariant) {
   for (const auto& file : files) {
     const auto data = bytes_of(file);
     EXPECT_EQ(tomp::fuzz::run_slsqp_case(data.data(), data.size()), "") << file;
+  }
+}
+
+TEST(FuzzCorpus, ExpressionCasesThrowOnlyInputErrors) {
+  const auto files = corpus("expression");
+  ASSERT_FALSE(files.empty()) << "no corpus for expression";
+  for (const auto& file : files) {
+    const auto data = bytes_of(file);
+    EXPECT_EQ(tomp::fuzz::run_expression_case(data.data(), data.size()), "") << file;
+  }
+}
+
+TEST(FuzzCorpus, LoaderCasesThrowOnlyInputErrors) {
+  const auto files = corpus("loader");
+  ASSERT_FALSE(files.empty()) << "no corpus for loader";
+  for (const auto& file : files) {
+    const auto data = bytes_of(file);
+    EXPECT_EQ(tomp::fuzz::run_loader_case(data.data(), data.size()), "") << file;
   }
 }
 

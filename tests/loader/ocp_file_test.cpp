@@ -13,7 +13,12 @@ namespace {
 using tomp::loader::OcpFile;
 using tomp::loader::Override;
 using tomp::loader::parse_problem_file;
-using tomp::ocp::Vector;
+/// The checked vector a model function receives (tomp::ocp::ModelVector), sized like an
+/// Eigen vector.
+template <class T>
+struct Vector : tomp::ocp::ModelVector<T> {
+  explicit Vector(Eigen::Index size) : tomp::ocp::ModelVector<T>("v", size) {}
+};
 
 OcpFile load(const std::string& text, std::vector<Override> overrides = {}) {
   auto file = parse_problem_file(text, "t.toml", overrides);
@@ -165,7 +170,7 @@ TEST(OcpFile, MayerAndBoundaryConditions) {
   z0 << 0.6, 0.4, 0.15;   // at event 0 (tf/2)
   z1 << 0.1, 0.45, 0.19;  // at event 1 (0.25)
   const double event_times[2] = {1.5, 0.25};
-  const Vector<double> event_states[2] = {z0, z1};
+  const tomp::ocp::ModelVector<double> event_states[2] = {z0, z1};
   const tomp::ocp::Endpoints<double> end{.initial_time = 0.0,
                                          .final_time = 3.0,
                                          .initial_states = za,
@@ -293,6 +298,7 @@ integral_tolerance = 1e-9
 check_solution = false
 check_refinement = 5
 check_derivatives = true
+max_memory_mb = 4096.5
 )toml");
   const tomp::ocp::SolveOptions& o = file.options;
   EXPECT_EQ(o.tolerance, 1e-7);
@@ -311,11 +317,12 @@ check_derivatives = true
   EXPECT_FALSE(o.check_solution);
   EXPECT_EQ(o.check_refinement, 5);
   EXPECT_TRUE(o.check_derivatives);
+  EXPECT_EQ(o.max_memory_mb, 4096.5);
   EXPECT_NO_THROW(o.validate());
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 19);
+  EXPECT_EQ(ocp_options, 20);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {

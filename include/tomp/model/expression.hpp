@@ -16,6 +16,7 @@
 // Numbers: 1, 2.5, 1e-3, .5, 3. (a sign is unary minus).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,7 +44,18 @@ struct Node {
   std::string name;            ///< the name of a kName or kCall
   int column = 0;              ///< 1-based column of the node's token in the text
   std::vector<Node> children;  ///< operands or arguments
+  /// Height of the subtree (1 for a leaf), at most kMaxExpressionDepth for a parsed tree.
+  int height = 1;
 };
+
+/// Longest expression text parse_expression accepts (characters). Far above any written
+/// formula; a longer one is an input error (split it with [definitions]).
+inline constexpr std::size_t kMaxExpressionLength = 10000;
+/// Deepest nesting parse_expression accepts: parentheses, signs and '^' chains each add a
+/// level, and so does every operator of a left-to-right chain (a+b+c is two levels).
+/// Parsing, checking and compiling recurse over the tree, so the bound keeps the stack
+/// small on hostile input such as "((((...x" or "-----...x"; a deeper one is an input error.
+inline constexpr int kMaxExpressionDepth = 500;
 
 /// A parsed expression together with where it came from.
 struct Expression {
@@ -67,7 +79,8 @@ ParseError expression_error(const Expression& expression, int column, std::strin
 
 /// Parses `text`; file and key are used in messages and kept in the result. Throws ParseError
 /// (with file, key, column and the text as excerpt) for a malformed expression: an unexpected
-/// character or token, a malformed number, a missing parenthesis, an empty expression.
+/// character or token, a malformed number, a missing parenthesis, an empty expression, a
+/// text longer than kMaxExpressionLength or nested deeper than kMaxExpressionDepth.
 Expression parse_expression(std::string_view text, std::string_view file, std::string_view key);
 
 /// A canonical text of a tree (fully parenthesized), used to recognise equal expressions.

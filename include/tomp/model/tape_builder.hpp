@@ -103,6 +103,11 @@ class Scope {
   }
 };
 
+/// Deepest recursion of TapeBuilder::compile, counted over the nodes of an expression and of
+/// the definitions it uses (each expression alone is at most kMaxExpressionDepth deep, but a
+/// chain of definitions adds up). A deeper one is an input error naming the definitions.
+inline constexpr int kMaxCompileDepth = 4 * kMaxExpressionDepth;
+
 /// Compiles expressions into one Tape; see the header comment.
 class TapeBuilder {
  public:
@@ -159,6 +164,7 @@ class TapeBuilder {
   std::map<std::pair<const Scope*, const Expression*>, Value> definitions_;
   std::vector<const Expression*> stack_;  // expressions being compiled, outermost first
   std::vector<std::string> stack_names_;  // their definition names ("" for the outermost)
+  int depth_ = 0;                         // current recursion depth of compile_node
 };
 
 /// The built-in functions: name, number of arguments and operation; nullptr if unknown.

@@ -87,6 +87,10 @@ struct SolveOptions {
   int threads = 1;
   /// Upper bound of threads.
   static constexpr int kMaxThreads = 256;
+  /// Largest estimated dense SLSQP workspace (MiB) a solve may start with: above it the
+  /// solve throws InvalidArgument naming the NLP's sizes and the estimate
+  /// (tomp/ocp/size_estimate.hpp). Raise it on a machine with more memory; +inf disables.
+  double max_memory_mb = 2048.0;
   /// Default communication grid size for path constraints and state bounds.
   int communication_points = 41;
   /// Points where a pointwise path constraint or a state's bounds are imposed in addition
