@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The cost of problem files: the brachistochrone's right-hand side compiled from
-// examples/brachistochrone.toml (an expression tape) against the same model as a C++ lambda
+// The cost of problem files: the right-hand sides of the brachistochrone
+// (examples/brachistochrone.toml) and of the Manutec r3 robot (examples/manutec-r3.toml,
+// written with [definitions]), compiled to expression tapes, against the same models in C++
 // (examples/brachistochrone.hpp), both called through the registered ocp::ModelFunction the
 // solver uses, on double and on the gradient dual number (16 directions); then the whole
 // constrained brachistochrone solve from the file against the one from C++. Medians and
@@ -16,12 +17,13 @@
 #include <vector>
 
 #include "examples/brachistochrone.hpp"
+#include "examples/manutec_r3.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using tomp::ocp::GradientDual;
-using tomp::ocp::Vector;
+using tomp::ocp::ModelVector;
 
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -41,27 +43,34 @@ tomp::loader::OcpFile load(const char* name) {
 }
 
 // Nanoseconds per call of the dynamics on scalar T, over `calls` calls with varying inputs.
+// Sizes from the problem: the brachistochrone (3 states, 1 control, 1 parameter) and the
+// Manutec r3 (6 states, 3 controls, 1 parameter); Dual<16> directions cycle over the inputs.
 template <class T>
 double ns_per_call(const tomp::ocp::Problem& problem, int calls, double& sink) {
   const auto& f = problem.dynamics().get<T>();
-  Vector<T> z(3), u(1), p(1), dz(3);
-  if constexpr (std::is_same_v<T, double>) {
-    z << 0.1, 0.2, 0.3;
-    u << 0.4;
-    p << 1.8;
-  } else {
-    for (int i = 0; i < 3; ++i) z[i] = T::variable(0.1 * (i + 1), i);
-    u[0] = T::variable(0.4, 3);
-    p[0] = T::variable(1.8, 4);
-  }
+  const auto nz = static_cast<Eigen::Index>(problem.states().size());
+  const auto nu = static_cast<Eigen::Index>(problem.controls().size());
+  const auto np = static_cast<Eigen::Index>(problem.parameters().size());
+  ModelVector<T> z("z", nz), u("u", nu), p("p", np), dz("dz", nz);
+  int direction = 0;
+  auto value = [&](double x) {
+    if constexpr (std::is_same_v<T, double>) {
+      return x;
+    } else {
+      return T::variable(x, direction++ % 16);
+    }
+  };
+  for (Eigen::Index i = 0; i < nz; ++i) z[i] = value(0.1 * static_cast<double>(i + 1));
+  for (Eigen::Index i = 0; i < nu; ++i) u[i] = value(0.4 - 0.1 * static_cast<double>(i));
+  for (Eigen::Index i = 0; i < np; ++i) p[i] = value(1.8);
   const auto start = Clock::now();
   for (int k = 0; k < calls; ++k) {
     u[0] += 1e-7;  // inputs change every call: nothing can be hoisted out of the loop
     f(T(0.5), z, u, p, dz);
-    z[2] += 1e-9 * tomp::ad::value_of(dz[1]);
+    z[nz - 1] += 1e-9 * tomp::ad::value_of(dz[1]);
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  sink += tomp::ad::value_of(z[2]);
+  sink += tomp::ad::value_of(z[nz - 1]);
   return 1e9 * seconds / calls;
 }
 
@@ -135,6 +144,34 @@ int main(int argc, char** argv) {
              on_dual.ratio,
              on_dual.min_ratio,
              "2");
+
+  {
+    // The Manutec r3 robot: examples/manutec-r3.toml ([definitions]) vs the C++ functor.
+    const auto manutec = load("manutec-r3.toml");
+    const auto cpp_manutec = tomp::examples::make_manutec_r3();
+    const int manutec_calls = calls / 8;
+    fmt::print("\nManutec r3 right-hand side ({} calls on double, {} on Dual<16>)\n",
+               manutec_calls,
+               manutec_calls / 4);
+    const Ratio m_double =
+        compare_rhs<double>(manutec.problem, cpp_manutec, manutec_calls, repetitions, sink);
+    fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>10.2f} {:>6}\n",
+               "double",
+               m_double.file,
+               m_double.cpp,
+               m_double.ratio,
+               m_double.min_ratio,
+               "3");
+    const Ratio m_dual = compare_rhs<GradientDual>(
+        manutec.problem, cpp_manutec, manutec_calls / 4, repetitions, sink);
+    fmt::print("{:>22} {:>12.1f} {:>12.1f} {:>8.2f} {:>10.2f} {:>6}\n",
+               "Dual<16>",
+               m_dual.file,
+               m_dual.cpp,
+               m_dual.ratio,
+               m_dual.min_ratio,
+               "2");
+  }
 
   const auto constrained = load("brachistochrone-constrained.toml");
   const auto cpp_constrained = tomp::examples::make_brachistochrone({.constrained = true});
