@@ -2,10 +2,10 @@
 // The cost of problem files: the right-hand sides of the brachistochrone
 // (examples/brachistochrone.toml) and of the Manutec r3 robot (examples/manutec-r3.toml,
 // written with [definitions]), compiled to expression tapes, against the same models in C++
-// (examples/brachistochrone.hpp), both called through the registered ocp::ModelFunction the
-// solver uses, on double and on the gradient dual number (16 directions); then the whole
-// constrained brachistochrone solve from the file against the one from C++. Medians and
-// minima of alternating repetitions (on a loaded machine the minima are the stable figure).
+// (examples/brachistochrone.hpp, examples/manutec_r3.hpp), both called through the registered
+// ocp::ModelFunction the solver uses, on double and on the gradient dual number (16 directions);
+// then the whole constrained brachistochrone solve from the file against the one from C++. Medians
+// and minima of alternating repetitions (on a loaded machine the minima are the stable figure).
 // Goals: tape within 3x of C++ on double and 2x on duals; the file-based solve within 1.5x.
 #include <fmt/format.h>
 
