@@ -1341,8 +1341,10 @@ final = 1.0
 g = 1.0
 [states]
 x = { initial = 0.0 }
+[parameters]
+p = { guess = 1.0 }
 [dynamics]
-x = "g"
+x = "g*p"
 [objective]
 mayer = "final(x)"
 )toml";
