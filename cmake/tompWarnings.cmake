@@ -5,7 +5,10 @@ add_library(tomp_warnings INTERFACE)
 target_compile_options(tomp_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wold-style-cast
   -Wnon-virtual-dtor -Woverloaded-virtual
-  $<$<BOOL:${TOMP_WERROR}>:-Werror>)
+  $<$<BOOL:${TOMP_WERROR}>:-Werror>
+  # GCC 12 reports a false -Wrestrict inside std::string's operator+(const char*, string&&)
+  # at -O2 (GCC bug 105651, fixed in GCC 13); the tests build strings that way.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(TOMP_SANITIZE)
   # Applied to every target of this build (library, tests, tools) so the runtime is consistent.
   # float-cast-overflow is not part of GCC's -fsanitize=undefined; a double -> integer
