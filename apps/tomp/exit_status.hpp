@@ -12,6 +12,9 @@ enum class ExitStatus : int {
   kNotConverged = 1,  ///< solved but not converged (bench: some file failed)
   kInputError = 2,    ///< unreadable file, bad TOML or expression, inconsistent problem, bad option
   kInternalError = 3,  ///< anything else: a result that cannot be written, gnuplot failing, a bug
+  /// SIGINT or SIGTERM stopped the solve; the result files hold the last iterate (status
+  /// "interrupted"). 128 + SIGINT, the shell's convention for a process ended by Ctrl-C.
+  kInterrupted = 130,
 };
 
 /// An input error found by the command line itself (bad --set, a missing output folder, ...):

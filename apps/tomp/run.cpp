@@ -8,8 +8,10 @@
 #include <cmath>
 #include <ostream>
 
+#include "interrupt.hpp"
 #include "tomp/nlp/minimize.hpp"
 #include "tomp/ocp/solve.hpp"
+#include "tomp/ocp/status.hpp"
 
 namespace tomp::cli {
 namespace {
@@ -55,9 +57,9 @@ RunResult run_ocp(const loader::OcpFile& file, std::ostream* log) {
   auto user_callback = options.callback;
   options.callback = [&](const ocp::IterationProgress& p) {
     logger.line(p.iteration, p.objective, p.violation, p.step_length, p.kkt, p.elapsed_seconds);
-    if (user_callback) {
-      user_callback(p);
-    }
+    const auto action = user_callback ? user_callback(p) : nlp::CallbackAction::kContinue;
+    // The safe point for a SIGINT/SIGTERM: an accepted iterate (interrupt.hpp).
+    return interrupt_signal() != 0 ? nlp::CallbackAction::kStop : action;
   };
   RunResult out;
   auto solution = ocp::solve(file.problem, options);
@@ -84,13 +86,12 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log) {
                 r.step_length,
                 r.kkt_measure,
                 elapsed.count());
-    if (user_callback) {
-      user_callback(r);
-    }
+    const auto action = user_callback ? user_callback(r) : nlp::CallbackAction::kContinue;
+    return interrupt_signal() != 0 ? nlp::CallbackAction::kStop : action;
   };
   RunResult out;
   auto summary = nlp::minimize(file.problem, file.guess, options);
-  out.status = io::solve_status_of(summary.status);
+  out.status = ocp::solve_status_of(summary.status);
   out.objective = sign * summary.objective;
   out.max_constraint_violation = summary.max_constraint_violation;
   out.iterations = summary.iterations;
@@ -102,7 +103,7 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log) {
 std::string nlp_report(const loader::NlpFile& file, const nlp::SlsqpSummary& s, double objective) {
   std::string out;
   out +=
-      fmt::format("status:                   {}\n", ocp::to_string(io::solve_status_of(s.status)));
+      fmt::format("status:                   {}\n", ocp::to_string(ocp::solve_status_of(s.status)));
   out += fmt::format("message:                  {}\n", s.message);
   out += fmt::format(
       "objective:                {:.12g}{}\n", objective, file.maximize ? " (maximized)" : "");

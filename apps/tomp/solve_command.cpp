@@ -4,10 +4,12 @@
 // status.
 #include <fmt/format.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "load.hpp"
 #include "run.hpp"
 #include "tomp/io/atomic_file.hpp"
@@ -78,7 +80,17 @@ ExitStatus solve_command(const SolveArguments& arguments) {
                                  arguments.csv.empty() ? "--plot" : "--csv"));
   }
 
+  // Installed only now: an input error or Ctrl-C before the solve ends the process as usual.
+  InterruptGuard guard;
   const auto result = run(file, arguments.quiet ? nullptr : &std::cerr);
+  const int signal_number = interrupt_signal();
+  if (signal_number != 0) {
+    std::cerr << fmt::format(
+        "tomp: {} received: stopped after iteration {}, writing the last "
+        "iterate\n",
+        signal_number == SIGTERM ? "SIGTERM" : "SIGINT",
+        result.iterations);
+  }
   std::cout << summary_of(file, result) << std::flush;
 
   const bool has_trajectory =
@@ -123,6 +135,9 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     if (!path.empty()) {
       std::cout << fmt::format("{:<26}{}\n", std::string(option) + " written:", path);
     }
+  }
+  if (signal_number != 0 && result.status == ocp::SolveStatus::kInterrupted) {
+    return ExitStatus::kInterrupted;
   }
   return result.converged() ? ExitStatus::kConverged : ExitStatus::kNotConverged;
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tomp/error.hpp"
+#include "tomp/ocp/status.hpp"
 #include "tomp/version.hpp"
 
 namespace tomp::io {
@@ -141,7 +142,7 @@ std::string nlp_result_json(const nlp::SlsqpSummary& summary,
     throw InvalidArgument("nlp_result_json: " + std::to_string(variable_names.size()) +
                           " variable names for " + std::to_string(summary.x.size()) + " variables");
   }
-  const auto status = solve_status_of(summary.status);
+  const auto status = ocp::solve_status_of(summary.status);
   const double objective = context.maximize ? -summary.objective : summary.objective;
   Json out = header("nlp", context, status, summary.message);
   out["objective"] = number(objective);

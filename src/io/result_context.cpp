@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The comparison with a reference value and the contract's names of the SLSQP statuses.
+// The comparison with a reference value.
 #include "tomp/io/result_context.hpp"
 
 #include <cmath>
@@ -41,30 +41,6 @@ ReferenceComparison compare_with_reference(double objective,
     result.verdict = ReferenceVerdict::kOutside;
   }
   return result;
-}
-
-ocp::SolveStatus solve_status_of(nlp::SlsqpStatus status) noexcept {
-  switch (status) {
-    case nlp::SlsqpStatus::kConverged:
-      return ocp::SolveStatus::kConverged;
-    case nlp::SlsqpStatus::kIterationLimit:
-      return ocp::SolveStatus::kIterationLimit;
-    case nlp::SlsqpStatus::kInfeasible:
-      return ocp::SolveStatus::kInfeasible;
-    case nlp::SlsqpStatus::kLineSearchFailed:
-    case nlp::SlsqpStatus::kQpIterationLimit:
-    case nlp::SlsqpStatus::kSingularHessian:
-    case nlp::SlsqpStatus::kSingularEqualities:
-    case nlp::SlsqpStatus::kRankDeficient:
-      return ocp::SolveStatus::kLineSearchFailed;
-    case nlp::SlsqpStatus::kNotStarted:
-    case nlp::SlsqpStatus::kRunning:
-    case nlp::SlsqpStatus::kNumericalError:
-    case nlp::SlsqpStatus::kNonFiniteStart:
-    case nlp::SlsqpStatus::kNonFiniteGradient:
-      return ocp::SolveStatus::kNumericalError;
-  }
-  return ocp::SolveStatus::kNumericalError;
 }
 
 }  // namespace tomp::io

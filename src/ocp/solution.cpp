@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// Names of the solve statuses and the human-readable reports of a Solution.
+// Names of the solve statuses, the mapping from SLSQP statuses and the human-readable reports of a
+// Solution.
 #include "tomp/ocp/solution.hpp"
 
 #include <fmt/format.h>
 
 #include "tomp/error.hpp"
+#include "tomp/ocp/status.hpp"
 
 namespace tomp::ocp {
 
@@ -28,6 +30,35 @@ const char* to_string(SolveStatus status) {
       return "subproblem_failed";
   }
   return "unknown";
+}
+
+SolveStatus solve_status_of(nlp::SlsqpStatus status) noexcept {
+  switch (status) {
+    case nlp::SlsqpStatus::kConverged:
+      return SolveStatus::kConverged;
+    case nlp::SlsqpStatus::kIterationLimit:
+      return SolveStatus::kIterationLimit;
+    case nlp::SlsqpStatus::kLineSearchFailed:
+      return SolveStatus::kLineSearchFailed;
+    case nlp::SlsqpStatus::kInfeasible:
+      return SolveStatus::kInfeasible;
+    case nlp::SlsqpStatus::kInterrupted:
+      return SolveStatus::kInterrupted;
+    case nlp::SlsqpStatus::kUnbounded:
+      return SolveStatus::kUnbounded;
+    case nlp::SlsqpStatus::kQpIterationLimit:
+    case nlp::SlsqpStatus::kSingularHessian:
+    case nlp::SlsqpStatus::kSingularEqualities:
+    case nlp::SlsqpStatus::kRankDeficient:
+      return SolveStatus::kSubproblemFailed;
+    case nlp::SlsqpStatus::kNumericalError:
+    case nlp::SlsqpStatus::kNonFiniteStart:
+    case nlp::SlsqpStatus::kNonFiniteGradient:
+    case nlp::SlsqpStatus::kNotStarted:
+    case nlp::SlsqpStatus::kRunning:
+      return SolveStatus::kNumericalError;
+  }
+  return SolveStatus::kNumericalError;
 }
 
 double Solution::parameter(const std::string& name) const {

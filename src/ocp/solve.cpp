@@ -15,6 +15,7 @@
 #include "check.hpp"
 #include "evaluator.hpp"
 #include "tomp/error.hpp"
+#include "tomp/ocp/status.hpp"
 
 namespace tomp::ocp {
 
@@ -39,37 +40,6 @@ GradientMethod resolve(GradientMethod requested, const Problem& problem) {
         "function accepts double only); use forward or central differences");
   }
   return requested;
-}
-
-// Every SLSQP outcome maps to one backend-neutral status; no default, so that a new
-// SLSQP status is a compile warning here (-Wswitch).
-SolveStatus status_of(nlp::SlsqpStatus status) {
-  switch (status) {
-    case nlp::SlsqpStatus::kConverged:
-      return SolveStatus::kConverged;
-    case nlp::SlsqpStatus::kIterationLimit:
-      return SolveStatus::kIterationLimit;
-    case nlp::SlsqpStatus::kLineSearchFailed:
-      return SolveStatus::kLineSearchFailed;
-    case nlp::SlsqpStatus::kInfeasible:
-      return SolveStatus::kInfeasible;
-    case nlp::SlsqpStatus::kInterrupted:
-      return SolveStatus::kInterrupted;
-    case nlp::SlsqpStatus::kUnbounded:
-      return SolveStatus::kUnbounded;
-    case nlp::SlsqpStatus::kQpIterationLimit:
-    case nlp::SlsqpStatus::kSingularHessian:
-    case nlp::SlsqpStatus::kSingularEqualities:
-    case nlp::SlsqpStatus::kRankDeficient:
-      return SolveStatus::kSubproblemFailed;
-    case nlp::SlsqpStatus::kNumericalError:
-    case nlp::SlsqpStatus::kNonFiniteStart:
-    case nlp::SlsqpStatus::kNonFiniteGradient:
-    case nlp::SlsqpStatus::kNotStarted:
-    case nlp::SlsqpStatus::kRunning:
-      return SolveStatus::kNumericalError;
-  }
-  return SolveStatus::kNumericalError;
 }
 
 double violation_of(const Eigen::VectorXd& c, int num_equalities) {
@@ -270,7 +240,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   }
 
   const auto& summary = slsqp.summary();
-  solution.status = status_of(summary.status);
+  solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {
     solution.message += " (" + failure + ")";

@@ -147,7 +147,13 @@ TEST(NlpResultJson, StatusNamesAreTheContractsAndNamesMustMatch) {
   auto summary = nlp_summary();
   summary.status = nlp::SlsqpStatus::kSingularHessian;
   const std::vector<std::string> names = {"a", "b"};
-  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "line_search_failed");
+  // The one mapping of ocp::solve_status_of (ocp/status.hpp): a QP failure is a subproblem
+  // failure, for NLPs as for optimal control.
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "subproblem_failed");
+  summary.status = nlp::SlsqpStatus::kInterrupted;
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "interrupted");
+  summary.status = nlp::SlsqpStatus::kUnbounded;
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "unbounded");
   summary.status = nlp::SlsqpStatus::kNonFiniteStart;
   EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "numerical_error");
   const std::vector<std::string> one = {"a"};

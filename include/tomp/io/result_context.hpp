@@ -60,10 +60,4 @@ struct ResultContext {
   double feasibility_tolerance = 1e-6;
 };
 
-/// The status name of the contract ("converged", "iteration_limit", "line_search_failed",
-/// "infeasible", "numerical_error") for an SLSQP status, mapped as ocp::solve maps them:
-/// the QP failures (modes 3, 5, 6, 7) count as line-search failures, the non-finite outcomes
-/// as numerical errors.
-ocp::SolveStatus solve_status_of(nlp::SlsqpStatus status) noexcept;
-
 }  // namespace tomp::io

@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: Apache-2.0
+// The one mapping from SLSQP's detailed termination statuses to the backend-neutral
+// SolveStatus, shared by ocp::solve, the result writers in io and the tomp command line.
+#pragma once
+
+#include "tomp/nlp/slsqp_summary.hpp"
+#include "tomp/ocp/solution.hpp"
+
+namespace tomp::ocp {
+
+/// The SolveStatus of an SLSQP outcome: the QP failures (NNLS iteration limit, singular E,
+/// singular or rank-deficient equalities) are kSubproblemFailed, the non-finite outcomes
+/// (and the never-final kNotStarted/kRunning) kNumericalError, kInterrupted and kUnbounded
+/// keep their names. The switch has no default, so that a new SLSQP status is a -Wswitch
+/// warning (an error with TOMP_WERROR) in the one place that must decide its meaning.
+SolveStatus solve_status_of(nlp::SlsqpStatus status) noexcept;
+
+}  // namespace tomp::ocp
