@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: Apache-2.0
+// `tomp solve` under SIGINT/SIGTERM (issue 12): the solve stops at the next iterate, the result
+// file is complete JSON with status "interrupted" and the process exits with 130. And
+// determinism: the same file and options give the same JSON, byte for byte but for the one
+// timing field solve_time_s, run to run and with threads = 1 or 2.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_support.hpp"
+
+namespace tomp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+using testing::run_tomp;
+using testing::shell_word;
+using Json = nlohmann::json;
+
+class CliInterrupt : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scratch_ = fs::temp_directory_path() /
+               (std::string("tomp_interrupt_test_") +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(scratch_);
+    fs::create_directories(scratch_);
+  }
+  void TearDown() override { fs::remove_all(scratch_); }
+
+  std::string path(const std::string& name) const { return (scratch_ / name).string(); }
+
+  /// The constrained Manutec r3 example on 41 instead of 11 knots per torque: a few hundred
+  /// iterations and seconds, long enough to be interrupted while it runs.
+  std::string slow_problem() const {
+    auto text = read_file(fs::path(TOMP_SOURCE_DIR) / "examples/manutec-r3-constrained.toml");
+    for (std::size_t at = text.find("knots = 11"); at != std::string::npos;
+         at = text.find("knots = 11", at)) {
+      text.replace(at, 10, "knots = 41");
+    }
+    const auto file = path("slow.toml");
+    std::ofstream(file) << text;
+    return file;
+  }
+
+  /// Starts `tomp solve FILE --json OUT` in the background, waits until its iteration log has
+  /// `lines` lines (so the solve is under way), sends `signal_name` and returns the exit status.
+  int solve_and_signal(const std::string& file,
+                       const std::string& json,
+                       int lines,
+                       const std::string& signal_name) const {
+    const auto err = shell_word(path("stderr.txt"));
+    const auto command = fmt::format(
+        "{} solve {} --json {} >{} 2>{} & pid=$!; i=0; "
+        "while [ \"$(cat {} 2>/dev/null | wc -l)\" -lt {} ] && [ $i -lt 3000 ]; do sleep 0.01; "
+        "i=$((i+1)); done; "
+        "kill -{} $pid; wait $pid; echo $? >{}",
+        shell_word(TOMP_CLI_BINARY),
+        shell_word(file),
+        shell_word(json),
+        shell_word(path("stdout.txt")),
+        err,
+        err,
+        lines,
+        signal_name,
+        shell_word(path("rc.txt")));
+    const int raw = std::system(("sh -c " + shell_word(command)).c_str());
+    EXPECT_TRUE(raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0);
+    return std::stoi(read_file(path("rc.txt")));
+  }
+
+  fs::path scratch_;
+};
+
+TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
+  const auto file = slow_problem();
+  const auto full_json = path("full.json");
+  const auto full = run_tomp({"solve", file, "--json", full_json, "--quiet"}, scratch_);
+  ASSERT_EQ(full.status, 0) << full.out << full.err;
+  const auto converged = Json::parse(read_file(full_json));
+  const int full_iterations = converged["iterations"].get<int>();
+  ASSERT_GT(full_iterations, 60) << "the problem must run long enough to be interrupted";
+
+  const auto json = path("interrupted.json");
+  const int status = solve_and_signal(file, json, 20, "INT");
+  const auto err = read_file(path("stderr.txt"));
+  EXPECT_EQ(status, 130) << err;
+  EXPECT_NE(err.find("SIGINT received"), std::string::npos) << err;
+  ASSERT_TRUE(fs::exists(json)) << err;
+  const auto result = Json::parse(read_file(json));  // throws on a half-written file
+  EXPECT_EQ(result["status"], "interrupted");
+  const int iterations = result["iterations"].get<int>();
+  EXPECT_GE(iterations, 19) << "stopped only after the log showed 19 iterations";
+  EXPECT_LT(iterations, full_iterations) << "stopped before the end";
+  EXPECT_TRUE(std::isfinite(result["objective"].get<double>()));
+  EXPECT_FALSE(result["trajectory"]["time"].empty()) << "the last iterate has its trajectory";
+  // Only the files named above are in the folder: no temporary of the atomic write is left.
+  for (const auto& entry : fs::directory_iterator(scratch_)) {
+    const auto name = entry.path().filename().string();
+    EXPECT_TRUE(name == "slow.toml" || name == "full.json" || name == "interrupted.json" ||
+                name.ends_with(".txt"))
+        << "left behind: " << name;
+  }
+}
+
+TEST_F(CliInterrupt, SigtermIsHandledLikeSigint) {
+  const auto json = path("interrupted.json");
+  const int status = solve_and_signal(slow_problem(), json, 10, "TERM");
+  const auto err = read_file(path("stderr.txt"));
+  EXPECT_EQ(status, 130) << err;
+  EXPECT_NE(err.find("SIGTERM received"), std::string::npos) << err;
+  EXPECT_EQ(Json::parse(read_file(json))["status"], "interrupted");
+}
+
+/// The JSON result without its one timing field.
+std::string without_timing(const std::string& file) {
+  auto json = Json::parse(read_file(file));
+  EXPECT_TRUE(json.contains("solve_time_s"));
+  json.erase("solve_time_s");
+  return json.dump();
+}
+
+TEST_F(CliInterrupt, ResultsAreBitIdenticalRunToRunAndWithThreads) {
+  // Exact gradients and finite differences (the threaded derivative runs differ in each).
+  for (const std::string gradients : {"exact", "forward"}) {
+    std::vector<std::string> results;
+    for (const int threads : {1, 1, 2, 2}) {
+      const auto json = path(fmt::format("r{}.json", results.size()));
+      const auto run = run_tomp({"solve",
+                                 "examples/brachistochrone-constrained.toml",
+                                 "--json",
+                                 json,
+                                 "--quiet",
+                                 "--set",
+                                 fmt::format("threads={}", threads),
+                                 "--set",
+                                 "gradients=" + gradients},
+                                scratch_);
+      ASSERT_EQ(run.status, 0) << gradients << " threads " << threads << "\n" << run.out << run.err;
+      results.push_back(without_timing(json));
+    }
+    for (std::size_t i = 1; i < results.size(); ++i) {
+      // dump() prints every double with its shortest round-trip form: equal text, equal bits.
+      EXPECT_EQ(results[i], results[0]) << gradients << ": run " << i << " differs from run 0";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tomp::cli
