@@ -18,6 +18,8 @@ struct SolveArguments {
   std::string plot;                   ///< --plot OUT.svg|OUT.png
   std::vector<std::string> settings;  ///< --set NAME=VALUE, in order
   bool quiet = false;                 ///< no iteration log
+  std::string checkpoint;             ///< --checkpoint FILE: the iterate, after every iteration
+  std::string resume;                 ///< --resume FILE: start from a checkpoint's x
 };
 
 /// `tomp solve`: solves, prints the summary on stdout, writes the requested result files.

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
   solve_app->add_flag("--quiet,-q", solve.quiet, "no iteration log on standard error");
+  solve_app->add_option(
+      "--checkpoint", solve.checkpoint, "write the current iterate here after every iteration");
+  solve_app->add_option("--resume", solve.resume, "start from the iterate of a checkpoint file");
 
   std::string check_file;
   std::vector<std::string> check_settings;

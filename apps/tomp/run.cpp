@@ -50,13 +50,16 @@ class IterationLog {
   bool header_written_ = false;
 };
 
-RunResult run_ocp(const loader::OcpFile& file, std::ostream* log) {
+RunResult run_ocp(const loader::OcpFile& file, std::ostream* log, const IterateSink& sink) {
   IterationLog logger(log);
   ocp::SolveOptions options = file.options;
   options.log = nullptr;
   auto user_callback = options.callback;
   options.callback = [&](const ocp::IterationProgress& p) {
     logger.line(p.iteration, p.objective, p.violation, p.step_length, p.kkt, p.elapsed_seconds);
+    if (sink && p.x.size() > 0) {
+      sink(p.iteration, p.objective, p.x);
+    }
     const auto action = user_callback ? user_callback(p) : nlp::CallbackAction::kContinue;
     // The safe point for a SIGINT/SIGTERM: an accepted iterate (interrupt.hpp).
     return interrupt_signal() != 0 ? nlp::CallbackAction::kStop : action;
@@ -72,7 +75,7 @@ RunResult run_ocp(const loader::OcpFile& file, std::ostream* log) {
   return out;
 }
 
-RunResult run_nlp(const loader::NlpFile& file, std::ostream* log) {
+RunResult run_nlp(const loader::NlpFile& file, std::ostream* log, const IterateSink& sink) {
   IterationLog logger(log);
   nlp::SlsqpOptions options = file.options;
   const double sign = file.maximize ? -1.0 : 1.0;
@@ -86,6 +89,9 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log) {
                 r.step_length,
                 r.kkt_measure,
                 elapsed.count());
+    if (sink && r.x != nullptr) {
+      sink(r.iteration, sign * r.objective, *r.x);
+    }
     const auto action = user_callback ? user_callback(r) : nlp::CallbackAction::kContinue;
     return interrupt_signal() != 0 ? nlp::CallbackAction::kStop : action;
   };
@@ -142,11 +148,13 @@ std::string_view verdict_text(io::ReferenceVerdict verdict) {
   return "unknown";
 }
 
-RunResult run(const loader::ProblemFile& file, std::ostream* log) {
+RunResult run(const loader::ProblemFile& file, std::ostream* log) { return run(file, log, {}); }
+
+RunResult run(const loader::ProblemFile& file, std::ostream* log, const IterateSink& sink) {
   if (const auto* ocp_file = std::get_if<loader::OcpFile>(&file.content)) {
-    return run_ocp(*ocp_file, log);
+    return run_ocp(*ocp_file, log, sink);
   }
-  return run_nlp(std::get<loader::NlpFile>(file.content), log);
+  return run_nlp(std::get<loader::NlpFile>(file.content), log, sink);
 }
 
 io::ResultContext context_of(const loader::ProblemFile& file) {

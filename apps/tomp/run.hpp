@@ -4,6 +4,8 @@
 // what every command prints: status, objective as stated, counts, time.
 #pragma once
 
+#include <Eigen/Core>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -32,6 +34,13 @@ struct RunResult {
 /// objective as stated, sum of the constraint violations, step length, KKT measure, time).
 /// Throws what the drivers throw for an invalid problem (InvalidArgument).
 RunResult run(const loader::ProblemFile& file, std::ostream* log);
+
+/// A callback for each accepted iterate: iteration, objective as stated, the NLP vector x
+/// (physical units; for an NLP the variables in file order). Used for --checkpoint.
+using IterateSink = std::function<void(int, double, const Eigen::VectorXd&)>;
+
+/// As run(file, log), and after every iteration passes the iterate to `sink` (when set).
+RunResult run(const loader::ProblemFile& file, std::ostream* log, const IterateSink& sink);
 
 /// The file's title, sense, reference and feasibility tolerance, for results and reports.
 io::ResultContext context_of(const loader::ProblemFile& file);

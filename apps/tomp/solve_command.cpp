@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "checkpoint.hpp"
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "load.hpp"
@@ -62,6 +63,7 @@ ExitStatus solve_command(const SolveArguments& arguments) {
   check_output("--json", arguments.json);
   check_output("--csv", arguments.csv);
   check_output("--plot", arguments.plot);
+  check_output("--checkpoint", arguments.checkpoint);
   io::PlotFormat plot_format = io::PlotFormat::kSvg;
   if (!arguments.plot.empty()) {
     plot_format = io::plot_format_of(arguments.plot);
@@ -73,7 +75,24 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     }
   }
 
-  const auto file = load(arguments.file, arguments.settings);
+  auto file = load(arguments.file, arguments.settings);
+  const auto fingerprint = problem_fingerprint(file);
+  if (!arguments.resume.empty()) {
+    auto x = read_checkpoint(arguments.resume, fingerprint);
+    if (auto* ocp_file = std::get_if<loader::OcpFile>(&file.content)) {
+      // Its size is checked against the transcription by ocp::solve (an input error).
+      ocp_file->options.start = std::move(x);
+    } else {
+      auto& nlp_file = std::get<loader::NlpFile>(file.content);
+      if (x.size() != nlp_file.guess.size()) {
+        throw UsageError(fmt::format("--resume {}: {} values for {} variables",
+                                     arguments.resume,
+                                     x.size(),
+                                     nlp_file.guess.size()));
+      }
+      nlp_file.guess = std::move(x);
+    }
+  }
   if (!file.is_ocp() && (!arguments.csv.empty() || !arguments.plot.empty())) {
     throw UsageError(fmt::format("{}: a static NLP has no trajectory for {}",
                                  arguments.file,
@@ -82,7 +101,13 @@ ExitStatus solve_command(const SolveArguments& arguments) {
 
   // Installed only now: an input error or Ctrl-C before the solve ends the process as usual.
   InterruptGuard guard;
-  const auto result = run(file, arguments.quiet ? nullptr : &std::cerr);
+  IterateSink sink;
+  if (!arguments.checkpoint.empty()) {
+    sink = [&](int iteration, double objective, const Eigen::VectorXd& x) {
+      write_checkpoint(arguments.checkpoint, fingerprint, iteration, objective, x);
+    };
+  }
+  const auto result = run(file, arguments.quiet ? nullptr : &std::cerr, sink);
   const int signal_number = interrupt_signal();
   if (signal_number != 0) {
     std::cerr << fmt::format(

@@ -596,9 +596,9 @@ Request Slsqp::line_search() {
   if (progress) ireset_ = 0;  // resets count only while no progress is made
   summary_.objective = f_;
   const double violation = violation_max(c_);
-  const IterationRecord record{
-      summary_.iterations, f_, violation, alpha_total_, kkt_k_, line_, badlin_};
+  IterationRecord record{summary_.iterations, f_, violation, alpha_total_, kkt_k_, line_, badlin_};
   summary_.records.push_back(record);
+  record.x = &x_;
   if (options_.callback && options_.callback(record) == CallbackAction::kStop)
     return finish(SlsqpStatus::kInterrupted, "stopped by the callback");
   if (f_ < f0_ && diverging())

@@ -176,13 +176,13 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {
-    const IterationProgress progress{.iteration = record.iteration,
-                                     .objective = sign * record.objective,
-                                     .violation = record.constraint_violation,
-                                     .step_length = record.step_length,
-                                     .kkt = record.kkt_measure,
-                                     .elapsed_seconds = seconds_since(start_time),
-                                     .elastic = record.inconsistent_linearization};
+    IterationProgress progress{.iteration = record.iteration,
+                               .objective = sign * record.objective,
+                               .violation = record.constraint_violation,
+                               .step_length = record.step_length,
+                               .kkt = record.kkt_measure,
+                               .elapsed_seconds = seconds_since(start_time),
+                               .elastic = record.inconsistent_linearization};
     solution.history.push_back(progress);
     if (options.log != nullptr) {
       if (progress.iteration == 1) {
@@ -203,9 +203,27 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
                                   progress.elapsed_seconds,
                                   progress.elastic ? " elastic" : "");
     }
+    if (!options.callback) {
+      return nlp::CallbackAction::kContinue;
+    }
+    if (record.x != nullptr) {
+      progress.x = tr.to_physical(*record.x);
+    }
     return options.callback(progress);
   };
 
+  if (options.start.size() != 0 && options.start.size() != tr.num_variables()) {
+    throw InvalidArgument(fmt::format(
+        "start: {} values, but the problem has {} NLP variables (a start vector of another "
+        "problem or grid?)",
+        options.start.size(),
+        tr.num_variables()));
+  }
+  if (options.start.size() != 0 && !options.start.allFinite()) {
+    throw InvalidArgument("start: contains NaN or Inf");
+  }
+  const Eigen::VectorXd start_point =
+      options.start.size() != 0 ? tr.to_scaled(options.start) : tr.guess();
   nlp::Slsqp slsqp(tr.num_variables(),
                    tr.num_equalities(),
                    tr.num_inequalities(),
@@ -217,7 +235,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   Eigen::VectorXd c(m), g(tr.num_variables());
   Eigen::MatrixXd jacobian(m, tr.num_variables());
   std::string failure;
-  for (auto request = slsqp.start(tr.guess()); request != nlp::Request::kDone;
+  for (auto request = slsqp.start(start_point); request != nlp::Request::kDone;
        request = slsqp.resume()) {
     const Eigen::VectorXd& x = slsqp.x();
     if (request == nlp::Request::kEvaluateFunctions || request == nlp::Request::kEvaluateAll) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // `tomp solve` under SIGINT/SIGTERM (issue 12): the solve stops at the next iterate, the result
-// file is complete JSON with status "interrupted" and the process exits with 130. And
+// file is complete JSON with status "interrupted" and the process exits with 130; --checkpoint
+// and --resume continue it, a checkpoint of another problem is an input error. And
 // determinism: the same file and options give the same JSON, byte for byte but for the one
 // timing field solve_time_s, run to run and with threads = 1 or 2.
 #include <fmt/format.h>
@@ -56,13 +57,14 @@ class CliInterrupt : public ::testing::Test {
                        const std::string& signal_name) const {
     const auto err = shell_word(path("stderr.txt"));
     const auto command = fmt::format(
-        "{} solve {} --json {} >{} 2>{} & pid=$!; i=0; "
+        "{} solve {} --json {} --checkpoint {} >{} 2>{} & pid=$!; i=0; "
         "while [ \"$(cat {} 2>/dev/null | wc -l)\" -lt {} ] && [ $i -lt 3000 ]; do sleep 0.01; "
         "i=$((i+1)); done; "
         "kill -{} $pid; wait $pid; echo $? >{}",
         shell_word(TOMP_CLI_BINARY),
         shell_word(file),
         shell_word(json),
+        shell_word(path("checkpoint.json")),
         shell_word(path("stdout.txt")),
         err,
         err,
@@ -103,9 +105,47 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   for (const auto& entry : fs::directory_iterator(scratch_)) {
     const auto name = entry.path().filename().string();
     EXPECT_TRUE(name == "slow.toml" || name == "full.json" || name == "interrupted.json" ||
-                name.ends_with(".txt"))
+                name == "checkpoint.json" || name.ends_with(".txt"))
         << "left behind: " << name;
   }
+
+  // The checkpoint holds the same last iterate; resuming from it reaches the optimum of the
+  // uninterrupted solve within the file's tolerance (the quasi-Newton matrix starts afresh, so
+  // the path, and the last digits, differ).
+  const auto checkpoint = Json::parse(read_file(path("checkpoint.json")));
+  EXPECT_EQ(checkpoint["iteration"].get<int>(), iterations);
+  EXPECT_EQ(checkpoint["objective"].get<double>(), result["objective"].get<double>());
+  const auto resumed_json = path("resumed.json");
+  const auto resumed = run_tomp(
+      {"solve", file, "--json", resumed_json, "--resume", path("checkpoint.json"), "--quiet"},
+      scratch_);
+  ASSERT_EQ(resumed.status, 0) << resumed.out << resumed.err;
+  const auto final_result = Json::parse(read_file(resumed_json));
+  EXPECT_EQ(final_result["status"], "converged");
+  EXPECT_LT(final_result["iterations"].get<int>(), full_iterations) << "it did not start over";
+  EXPECT_NEAR(final_result["objective"].get<double>(),
+              converged["objective"].get<double>(),
+              converged["reference"]["tolerance"].get<double>());
+}
+
+TEST_F(CliInterrupt, CheckpointOfAnotherProblemIsAnInputError) {
+  const auto checkpoint = path("checkpoint.json");
+  const auto first = run_tomp(
+      {"solve", "examples/brachistochrone.toml", "--checkpoint", checkpoint, "--quiet"}, scratch_);
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const auto json = path("r.json");
+  const auto other = run_tomp(
+      {"solve", slow_problem(), "--resume", checkpoint, "--json", json, "--quiet"}, scratch_);
+  EXPECT_EQ(other.status, 2) << other.out << other.err;
+  EXPECT_NE(other.err.find("the checkpoint is of another problem"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(json)) << "an input error writes no result";
+  std::ofstream(path("garbage.json")) << "{\"x\": [1, 2";
+  const auto garbage = run_tomp(
+      {"solve", "examples/brachistochrone.toml", "--resume", path("garbage.json"), "--quiet"},
+      scratch_);
+  EXPECT_EQ(garbage.status, 2) << garbage.err;
+  EXPECT_NE(garbage.err.find("not a checkpoint"), std::string::npos) << garbage.err;
 }
 
 TEST_F(CliInterrupt, SigtermIsHandledLikeSigint) {

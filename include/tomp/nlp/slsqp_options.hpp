@@ -3,6 +3,7 @@
 // optional logging callback.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct IterationRecord {
   /// The linearized constraints were inconsistent and the step came from the elastic
   /// (l1-penalty) QP, in which every constraint may be relaxed at a cost.
   bool inconsistent_linearization = false;
+  /// The accepted point itself, for a callback that saves it (a checkpoint). Valid only
+  /// during the callback; null in SlsqpSummary::records, which would otherwise hold n
+  /// values per iteration.
+  const Eigen::VectorXd* x = nullptr;
 };
 
 /// Options of tomp::nlp::Slsqp and tomp::nlp::minimize. Every field has a default; change

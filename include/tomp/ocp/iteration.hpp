@@ -3,6 +3,8 @@
 // Solution::history (one type for both; code-review item 8).
 #pragma once
 
+#include <Eigen/Core>
+
 #include "tomp/nlp/callback.hpp"
 
 namespace tomp::ocp {
@@ -20,6 +22,10 @@ struct IterationProgress {
   /// The linearized constraints were inconsistent: the step came from the elastic QP
   /// (marked "elastic" in the log).
   bool elastic = false;
+  /// The accepted NLP vector in physical units (as Solution::x), for a callback that saves it
+  /// (a checkpoint, restarted with SolveOptions::start). Set only in the callback's copy;
+  /// empty in Solution::history.
+  Eigen::VectorXd x{};
 };
 
 /// The record of Solution::history (the same fields as the progress).

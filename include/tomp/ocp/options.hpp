@@ -97,6 +97,10 @@ struct SolveOptions {
   /// Called after every SLSQP iteration (optional). Returning nlp::CallbackAction::kStop
   /// ends the solve with status kInterrupted and the last accepted iterate.
   IterationCallback callback{};
+  /// Start from this NLP vector (physical units, the layout of Solution::x, e.g. the x of a
+  /// checkpoint written from IterationProgress::x) instead of the problem's guesses. Empty
+  /// (the default): the guesses. Its size must be the number of NLP variables.
+  Eigen::VectorXd start{};
   /// When set, one line per iteration is written here (the default logger).
   std::ostream* log = nullptr;
 
