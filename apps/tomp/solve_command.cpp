@@ -4,10 +4,13 @@
 // status.
 #include <fmt/format.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
+#include "checkpoint.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "load.hpp"
 #include "run.hpp"
 #include "tomp/io/atomic_file.hpp"
@@ -60,6 +63,7 @@ ExitStatus solve_command(const SolveArguments& arguments) {
   check_output("--json", arguments.json);
   check_output("--csv", arguments.csv);
   check_output("--plot", arguments.plot);
+  check_output("--checkpoint", arguments.checkpoint);
   io::PlotFormat plot_format = io::PlotFormat::kSvg;
   if (!arguments.plot.empty()) {
     plot_format = io::plot_format_of(arguments.plot);
@@ -71,14 +75,47 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     }
   }
 
-  const auto file = load(arguments.file, arguments.settings);
+  auto file = load(arguments.file, arguments.settings);
+  const auto fingerprint = problem_fingerprint(file);
+  if (!arguments.resume.empty()) {
+    auto x = read_checkpoint(arguments.resume, fingerprint);
+    if (auto* ocp_file = std::get_if<loader::OcpFile>(&file.content)) {
+      // Its size is checked against the transcription by ocp::solve (an input error).
+      ocp_file->options.start = std::move(x);
+    } else {
+      auto& nlp_file = std::get<loader::NlpFile>(file.content);
+      if (x.size() != nlp_file.guess.size()) {
+        throw UsageError(fmt::format("--resume {}: {} values for {} variables",
+                                     arguments.resume,
+                                     x.size(),
+                                     nlp_file.guess.size()));
+      }
+      nlp_file.guess = std::move(x);
+    }
+  }
   if (!file.is_ocp() && (!arguments.csv.empty() || !arguments.plot.empty())) {
     throw UsageError(fmt::format("{}: a static NLP has no trajectory for {}",
                                  arguments.file,
                                  arguments.csv.empty() ? "--plot" : "--csv"));
   }
 
-  const auto result = run(file, arguments.quiet ? nullptr : &std::cerr);
+  // Installed only now: an input error or Ctrl-C before the solve ends the process as usual.
+  InterruptGuard guard;
+  IterateSink sink;
+  if (!arguments.checkpoint.empty()) {
+    sink = [&](int iteration, double objective, const Eigen::VectorXd& x) {
+      write_checkpoint(arguments.checkpoint, fingerprint, iteration, objective, x);
+    };
+  }
+  const auto result = run(file, arguments.quiet ? nullptr : &std::cerr, sink);
+  const int signal_number = interrupt_signal();
+  if (signal_number != 0) {
+    std::cerr << fmt::format(
+        "tomp: {} received: stopped after iteration {}, writing the last "
+        "iterate\n",
+        signal_number == SIGTERM ? "SIGTERM" : "SIGINT",
+        result.iterations);
+  }
   std::cout << summary_of(file, result) << std::flush;
 
   const bool has_trajectory =
@@ -123,6 +160,9 @@ ExitStatus solve_command(const SolveArguments& arguments) {
     if (!path.empty()) {
       std::cout << fmt::format("{:<26}{}\n", std::string(option) + " written:", path);
     }
+  }
+  if (signal_number != 0 && result.status == ocp::SolveStatus::kInterrupted) {
+    return ExitStatus::kInterrupted;
   }
   return result.converged() ? ExitStatus::kConverged : ExitStatus::kNotConverged;
 }

@@ -15,6 +15,7 @@
 #include "check.hpp"
 #include "evaluator.hpp"
 #include "tomp/error.hpp"
+#include "tomp/ocp/status.hpp"
 
 namespace tomp::ocp {
 
@@ -39,37 +40,6 @@ GradientMethod resolve(GradientMethod requested, const Problem& problem) {
         "function accepts double only); use forward or central differences");
   }
   return requested;
-}
-
-// Every SLSQP outcome maps to one backend-neutral status; no default, so that a new
-// SLSQP status is a compile warning here (-Wswitch).
-SolveStatus status_of(nlp::SlsqpStatus status) {
-  switch (status) {
-    case nlp::SlsqpStatus::kConverged:
-      return SolveStatus::kConverged;
-    case nlp::SlsqpStatus::kIterationLimit:
-      return SolveStatus::kIterationLimit;
-    case nlp::SlsqpStatus::kLineSearchFailed:
-      return SolveStatus::kLineSearchFailed;
-    case nlp::SlsqpStatus::kInfeasible:
-      return SolveStatus::kInfeasible;
-    case nlp::SlsqpStatus::kInterrupted:
-      return SolveStatus::kInterrupted;
-    case nlp::SlsqpStatus::kUnbounded:
-      return SolveStatus::kUnbounded;
-    case nlp::SlsqpStatus::kQpIterationLimit:
-    case nlp::SlsqpStatus::kSingularHessian:
-    case nlp::SlsqpStatus::kSingularEqualities:
-    case nlp::SlsqpStatus::kRankDeficient:
-      return SolveStatus::kSubproblemFailed;
-    case nlp::SlsqpStatus::kNumericalError:
-    case nlp::SlsqpStatus::kNonFiniteStart:
-    case nlp::SlsqpStatus::kNonFiniteGradient:
-    case nlp::SlsqpStatus::kNotStarted:
-    case nlp::SlsqpStatus::kRunning:
-      return SolveStatus::kNumericalError;
-  }
-  return SolveStatus::kNumericalError;
 }
 
 double violation_of(const Eigen::VectorXd& c, int num_equalities) {
@@ -207,13 +177,13 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {
-    const IterationProgress progress{.iteration = record.iteration,
-                                     .objective = sign * record.objective,
-                                     .violation = record.constraint_violation,
-                                     .step_length = record.step_length,
-                                     .kkt = record.kkt_measure,
-                                     .elapsed_seconds = seconds_since(start_time),
-                                     .elastic = record.inconsistent_linearization};
+    IterationProgress progress{.iteration = record.iteration,
+                               .objective = sign * record.objective,
+                               .violation = record.constraint_violation,
+                               .step_length = record.step_length,
+                               .kkt = record.kkt_measure,
+                               .elapsed_seconds = seconds_since(start_time),
+                               .elastic = record.inconsistent_linearization};
     solution.history.push_back(progress);
     if (options.log != nullptr) {
       if (progress.iteration == 1) {
@@ -234,9 +204,27 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
                                   progress.elapsed_seconds,
                                   progress.elastic ? " elastic" : "");
     }
+    if (!options.callback) {
+      return nlp::CallbackAction::kContinue;
+    }
+    if (record.x != nullptr) {
+      progress.x = tr.to_physical(*record.x);
+    }
     return options.callback(progress);
   };
 
+  if (options.start.size() != 0 && options.start.size() != tr.num_variables()) {
+    throw InvalidArgument(fmt::format(
+        "start: {} values, but the problem has {} NLP variables (a start vector of another "
+        "problem or grid?)",
+        options.start.size(),
+        tr.num_variables()));
+  }
+  if (options.start.size() != 0 && !options.start.allFinite()) {
+    throw InvalidArgument("start: contains NaN or Inf");
+  }
+  const Eigen::VectorXd start_point =
+      options.start.size() != 0 ? tr.to_scaled(options.start) : tr.guess();
   nlp::Slsqp slsqp(tr.num_variables(),
                    tr.num_equalities(),
                    tr.num_inequalities(),
@@ -248,7 +236,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   Eigen::VectorXd c(m), g(tr.num_variables());
   Eigen::MatrixXd jacobian(m, tr.num_variables());
   std::string failure;
-  for (auto request = slsqp.start(tr.guess()); request != nlp::Request::kDone;
+  for (auto request = slsqp.start(start_point); request != nlp::Request::kDone;
        request = slsqp.resume()) {
     const Eigen::VectorXd& x = slsqp.x();
     if (request == nlp::Request::kEvaluateFunctions || request == nlp::Request::kEvaluateAll) {
@@ -271,7 +259,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   }
 
   const auto& summary = slsqp.summary();
-  solution.status = status_of(summary.status);
+  solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {
     solution.message += " (" + failure + ")";
