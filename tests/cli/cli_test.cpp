@@ -372,8 +372,6 @@ TEST_F(Cli, BenchOfTheHockSchittkowskiFilesPassesAll) {
 // Known failures of tests/data today, each with its reason. A known failure that passes fails
 // this test too, so the list is emptied as the fixes land (then: 14 of 14).
 const std::map<std::string, std::string> kKnownFailures = {
-    {"S8-goddard-rocket.toml",
-     "false \"converged\" at a worse point (the robustness issue removes it)"},
     {"S11-hanging-chain.toml",
      "needs 241 SLSQP iterations; the default max_iterations is 200 and does not grow with "
      "size yet"},
