@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "load.hpp"
 #include "run.hpp"
 #include "tomp/error.hpp"
@@ -78,6 +80,9 @@ std::vector<fs::path> files_of(const std::vector<std::string>& paths) {
 
 ExitStatus bench_command(const std::vector<std::string>& paths) {
   const auto files = files_of(paths);
+  // Ctrl-C stops the file being solved at its next iterate (run() polls the flag), prints its
+  // line and the tally of the files run so far, and exits 130.
+  InterruptGuard guard;
   std::size_t width = 4;
   for (const auto& f : files) {
     width = std::max(width, f.filename().string().size());
@@ -97,7 +102,12 @@ ExitStatus bench_command(const std::vector<std::string>& paths) {
   int better = 0;
   int without_reference = 0;
   int failed_to_run = 0;
+  int run_count = 0;
   for (const auto& path : files) {
+    if (interrupt_signal() != 0) {
+      break;
+    }
+    ++run_count;
     const auto name = path.filename().string();
     std::cout << fmt::format("{:<{}} ", name, width) << std::flush;
     try {
@@ -145,6 +155,13 @@ ExitStatus bench_command(const std::vector<std::string>& paths) {
           "FAIL: {}: {}\n", input ? "input error" : "internal error", e.what());
     }
   }
+  const int signal_number = interrupt_signal();
+  if (signal_number != 0) {
+    std::cout << fmt::format("interrupted ({}): {} of {} files run\n",
+                             signal_number == SIGTERM ? "SIGTERM" : "SIGINT",
+                             run_count,
+                             files.size());
+  }
   std::cout << fmt::format("{} of {} within tolerance\n", passed, with_reference);
   if (better > 0) {
     std::cout << fmt::format("({} of them better than the reference)\n", better);
@@ -155,6 +172,9 @@ ExitStatus bench_command(const std::vector<std::string>& paths) {
   if (without_reference > 0) {
     std::cout << fmt::format("{} files without a reference were solved and not counted\n",
                              without_reference);
+  }
+  if (signal_number != 0) {
+    return ExitStatus::kInterrupted;
   }
   return passed == with_reference ? ExitStatus::kConverged : ExitStatus::kNotConverged;
 }

@@ -22,7 +22,9 @@ InterruptGuard::InterruptGuard() {
   struct sigaction action {};
   action.sa_handler = record_signal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
+  // SA_RESTART: a write or read that the signal interrupts resumes instead of failing with
+  // EINTR, so the result and checkpoint files are written as if nothing had happened.
+  action.sa_flags = SA_RESETHAND | SA_RESTART;
   sigaction(SIGINT, &action, &previous_int);
   sigaction(SIGTERM, &action, &previous_term);
 }

@@ -55,20 +55,34 @@ class CliInterrupt : public ::testing::Test {
                        const std::string& json,
                        int lines,
                        const std::string& signal_name) const {
-    const auto err = shell_word(path("stderr.txt"));
+    return run_and_signal(
+        fmt::format("solve {} --json {} --checkpoint {}",
+                    shell_word(file),
+                    shell_word(json),
+                    shell_word(path("checkpoint.json"))),
+        fmt::format(
+            "[ \"$(cat {} 2>/dev/null | wc -l)\" -ge {} ]", shell_word(path("stderr.txt")), lines),
+        signal_name);
+  }
+
+  /// Starts `tomp ARGUMENTS` in the background (output in stdout.txt and stderr.txt), waits
+  /// until the shell test `ready` holds (at most 30 s), sends `signal_name` and returns the
+  /// exit status.
+  int run_and_signal(const std::string& arguments,
+                     const std::string& ready,
+                     const std::string& signal_name) const {
     const auto command = fmt::format(
-        "{} solve {} --json {} --checkpoint {} >{} 2>{} & pid=$!; i=0; "
-        "while [ \"$(cat {} 2>/dev/null | wc -l)\" -lt {} ] && [ $i -lt 3000 ]; do sleep 0.01; "
+        // The output files are emptied first: the readiness test must not see a previous
+        // run's lines before the new process has opened them.
+        ": >{2}; : >{3}; {0} {1} >{2} 2>{3} & pid=$!; i=0; "
+        "until {4} || [ $i -ge 3000 ]; do sleep 0.01; "
         "i=$((i+1)); done; "
-        "kill -{} $pid; wait $pid; echo $? >{}",
+        "kill -{5} $pid; wait $pid; echo $? >{6}",
         shell_word(TOMP_CLI_BINARY),
-        shell_word(file),
-        shell_word(json),
-        shell_word(path("checkpoint.json")),
+        arguments,
         shell_word(path("stdout.txt")),
-        err,
-        err,
-        lines,
+        shell_word(path("stderr.txt")),
+        ready,
         signal_name,
         shell_word(path("rc.txt")));
     const int raw = std::system(("sh -c " + shell_word(command)).c_str());
@@ -100,11 +114,10 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   EXPECT_GE(iterations, 19) << "stopped only after the log showed 19 iterations";
   EXPECT_LT(iterations, full_iterations) << "stopped before the end";
   EXPECT_TRUE(std::isfinite(result["objective"].get<double>()));
-#ifndef __SANITIZE_ADDRESS__
-  // Known failure under AddressSanitizer only (seen once, not yet diagnosed): the interrupted
-  // result came without a trajectory there. Open bug, listed in the closing note.
-  EXPECT_FALSE(result["trajectory"]["time"].empty()) << "the last iterate has its trajectory";
-#endif
+  // at(): a missing key is an exception, not the undefined behaviour of const operator[]
+  // (which once read "time" instead of "t" and passed or failed by chance).
+  EXPECT_EQ(result.at("trajectory").at("t").size(), converged.at("trajectory").at("t").size())
+      << "the last iterate has its trajectory";
   // Only the files named above are in the folder: no temporary of the atomic write is left.
   for (const auto& entry : fs::directory_iterator(scratch_)) {
     const auto name = entry.path().filename().string();
@@ -159,6 +172,21 @@ TEST_F(CliInterrupt, SigtermIsHandledLikeSigint) {
   EXPECT_EQ(status, 130) << err;
   EXPECT_NE(err.find("SIGTERM received"), std::string::npos) << err;
   EXPECT_EQ(Json::parse(read_file(json))["status"], "interrupted");
+}
+
+TEST_F(CliInterrupt, BenchStopsAtTheNextIterateAndPrintsTheTally) {
+  // Two files; the signal comes while the first is being solved (its name is printed, with
+  // a flush, before the solve starts): it ends "interrupted", the second is not run.
+  const auto file = slow_problem();
+  const int status =
+      run_and_signal(fmt::format("bench {} {}", shell_word(file), shell_word(file)),
+                     fmt::format("grep -q slow.toml {}", shell_word(path("stdout.txt"))),
+                     "INT");
+  const auto out = read_file(path("stdout.txt"));
+  EXPECT_EQ(status, 130) << out;
+  EXPECT_NE(out.find("interrupted (SIGINT): 1 of 2 files run"), std::string::npos) << out;
+  EXPECT_NE(out.find(" interrupted "), std::string::npos) << "the file's own line: " << out;
+  EXPECT_NE(out.find("0 of 1 within tolerance"), std::string::npos) << out;
 }
 
 /// The JSON result without its one timing field.
