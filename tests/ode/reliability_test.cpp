@@ -56,3 +56,25 @@ TEST(OdeReliability, InvalidMethodValueThrows) {
 }
 
 }  // namespace
+
+TEST(OdeReliability, AnEntryTheRhsDoesNotWriteIsANonFiniteDerivative) {
+  // dy[1] is forgotten: it once held the previous stage's value and the run "succeeded".
+  for (const Method m : {Method::kRk4, Method::kRkf45, Method::kDopri5, Method::kDop853}) {
+    SCOPED_TRACE(std::string(tomp::ode::to_string(m)));
+    Eigen::Vector2d y(1.0, 1.0);
+    const auto forgets = [](double, const auto& z, auto& dz) { dz[0] = -z[0]; };
+    const auto result = tomp::ode::integrate(
+        m, forgets, 0.0, 1.0, y, {.fixed_step = m == Method::kRk4 ? 0.1 : 0.0});
+    EXPECT_EQ(result.status, IntegrationStatus::kNonFiniteDerivative) << result.message;
+  }
+}
+
+TEST(OdeReliability, AnRhsThatResizesDyIsAnError) {
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(2);
+  const auto resizes = [](double, const auto& z, auto& dz) {
+    dz.resize(3);
+    dz.setConstant(-z[0]);
+  };
+  EXPECT_THROW(tomp::ode::integrate(Method::kDopri5, resizes, 0.0, 1.0, y, {}),
+               tomp::InvalidArgument);
+}

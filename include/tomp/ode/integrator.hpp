@@ -54,8 +54,10 @@ struct NoObserver {
 /// recorded step list grows while recording, amortized and kept across resets).
 ///
 /// The right-hand side is any callable rhs(double t, const State& y, State& dy) that writes
-/// f(t, y) into dy (size n). It signals failure by producing NaN or Inf. It is called only with
-/// t in [t(), t_end] of the current advance_to / replay_to call.
+/// f(t, y) into every entry of dy (size n; dy holds NaN on entry, so an entry left unwritten
+/// ends the integration with kNonFiniteDerivative; resizing dy throws InvalidArgument). It
+/// signals failure by producing NaN or Inf. It is called only with t in [t(), t_end] of the
+/// current advance_to / replay_to call.
 template <class Scalar, int Size = Eigen::Dynamic>
 class Integrator {
  public:
@@ -367,17 +369,31 @@ class Integrator {
     }
   }
 
+  // One call of the user's right-hand side. dy is filled with NaN first: an entry the rhs
+  // forgets to write is then a non-finite derivative (a status), never the stale value of an
+  // earlier stage that would integrate silently wrong.
+  template <class Rhs>
+  void evaluate(Rhs& rhs, double t, const State& y, State& dy) {
+    dy.setConstant(Scalar(std::numeric_limits<double>::quiet_NaN()));
+    rhs(t, y, dy);
+    if (dy.size() != n_) {
+      throw InvalidArgument("Integrator: the right-hand side resized dy to " +
+                            std::to_string(dy.size()) + " entries; it must keep its size " +
+                            std::to_string(n_));
+    }
+  }
+
   // Evaluates stage kS of a step from (t_, y_) of size h ending at t_new.
   template <const auto& kTab, int kS, class Rhs>
   void stage(Rhs& rhs, double h, double t_new) {
     if constexpr (kS == kTab.fsal_stage) {
       // y_new_ is the input of the FSAL stage; trial_step forms it when the stage is extra.
       if constexpr (kS < kTab.kStages) form<kTab, kWeightsB, 0, kTab.kStages>(y_new_, h);
-      rhs(t_new, static_cast<const State&>(y_new_), k_[kS]);
+      evaluate(rhs, t_new, y_new_, k_[kS]);
     } else {
       form<kTab, kRowOfA, kS, kS>(y_stage_, h);
       const double ts = kTab.c[kS] == 1.0 ? t_new : t_ + kTab.c[kS] * h;
-      rhs(ts, static_cast<const State&>(y_stage_), k_[kS]);
+      evaluate(rhs, ts, y_stage_, k_[kS]);
     }
   }
 
@@ -395,7 +411,7 @@ class Integrator {
   bool ensure_first_stage(Rhs& rhs) {
     using tomp::ad::value_of;
     if (fsal_valid_) return true;
-    rhs(t_, static_cast<const State&>(y_), k_[0]);
+    evaluate(rhs, t_, y_, k_[0]);
     ++stats_.num_rhs_evaluations;
     for (Eigen::Index i = 0; i < dim(); ++i) {
       if (!std::isfinite(value_of(k_[0][i])) || !std::isfinite(value_of(y_[i]))) return false;
@@ -531,7 +547,7 @@ class Integrator {
     double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
     h = std::min({h, h_max, t_end - t_});
     for (Eigen::Index i = 0; i < dim(); ++i) y_stage_[i] = y_[i] + k_[0][i] * h;
-    rhs(t_ + h, static_cast<const State&>(y_stage_), k_[1]);
+    evaluate(rhs, t_ + h, y_stage_, k_[1]);
     ++stats_.num_rhs_evaluations;
     double der2 = 0.0;
     for (Eigen::Index i = 0; i < dim(); ++i) {
