@@ -63,10 +63,19 @@ Slsqp::Slsqp(int num_variables,
           fmt::format("bounds of x[{}]: lower {} > upper {}", i, lower_(i), upper_(i)));
     if (lower_(i) == kInf || upper_(i) == -kInf)
       throw InvalidArgument(fmt::format("bounds of x[{}]: infinite on the wrong side", i));
-    if (std::isfinite(lower_(i))) ++num_lower_;
-    if (std::isfinite(upper_(i))) ++num_upper_;
   }
   options_.validate();
+  if (options_.step_bound_ratio.size() != 0 && options_.step_bound_ratio.size() != n_)
+    throw InvalidArgument(fmt::format(
+        "step_bound_ratio: size {}, expected {} or 0", options_.step_bound_ratio.size(), n_));
+  // The QP has a bound row on each side where x has a bound or the trust box limits it.
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const bool boxed =
+        options_.step_bound_ratio.size() != 0 && std::isfinite(options_.step_bound_ratio(i));
+    if (std::isfinite(lower_(i)) || boxed) ++num_lower_;
+    if (std::isfinite(upper_(i)) || boxed) ++num_upper_;
+  }
+  step_bound_.setConstant(n_, kInf);
   lsei_.set_max_iterations(options_.nnls_max_iterations);
   lsei_.set_rank_tolerance(options_.dependency_tolerance);
 
@@ -284,16 +293,16 @@ LsqStatus Slsqp::solve_lsq() {
     hvec_(row) = -sc * c_(j);
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(lower_(i))) {
+    if (std::isfinite(step_lower(i))) {
       gmat_(row, i) = 1.0;
-      hvec_(row) = lower_(i) - xk_(i);
+      hvec_(row) = step_lower(i);
       ++row;
     }
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(upper_(i))) {
+    if (std::isfinite(step_upper(i))) {
       gmat_(row, i) = -1.0;
-      hvec_(row) = xk_(i) - upper_(i);
+      hvec_(row) = -step_upper(i);
       ++row;
     }
   }
@@ -305,9 +314,8 @@ LsqStatus Slsqp::solve_lsq() {
     r_(j) = row_scale_(j) * lambda_(j);
     max_scaled_multiplier_ = std::max(max_scaled_multiplier_, std::abs(lambda_(j)));
   }
-  // Clip d into the bounds (slsqp.md §12.1).
-  for (Eigen::Index i = 0; i < n_; ++i)
-    s_(i) = std::clamp(sol_(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
+  // Clip d into the bounds (slsqp.md §12.1) and the trust box.
+  clip_step();
   return LsqStatus::kOk;
 }
 
@@ -359,16 +367,16 @@ LsqStatus Slsqp::solve_elastic(double rho, bool quadratic) {
     }
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(lower_(i))) {
+    if (std::isfinite(step_lower(i))) {
       elastic_g_(row, i) = 1.0;
-      elastic_h_(row) = lower_(i) - xk_(i);
+      elastic_h_(row) = step_lower(i);
       ++row;
     }
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(upper_(i))) {
+    if (std::isfinite(step_upper(i))) {
       elastic_g_(row, i) = -1.0;
-      elastic_h_(row) = xk_(i) - upper_(i);
+      elastic_h_(row) = -step_upper(i);
       ++row;
     }
   }
@@ -388,12 +396,36 @@ LsqStatus Slsqp::solve_elastic(double rho, bool quadratic) {
       ++row;
     }
   }
-  for (Eigen::Index i = 0; i < n_; ++i)
-    s_(i) = std::clamp(sol_(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
+  clip_step();
   return LsqStatus::kOk;
 }
 
+double Slsqp::step_lower(Eigen::Index i) const {
+  return std::max(lower_(i) - xk_(i), -step_bound_(i));
+}
+
+double Slsqp::step_upper(Eigen::Index i) const {
+  return std::min(upper_(i) - xk_(i), step_bound_(i));
+}
+
+void Slsqp::clip_step() {
+  // The step is "limited" when the trust box, not a bound of x, stops a component of it.
+  step_limited_ = false;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    s_(i) = std::clamp(sol_(i), step_lower(i), step_upper(i));
+    const double reach = (1.0 - 1e-9) * step_bound_(i);
+    if ((s_(i) <= -reach && -step_bound_(i) > lower_(i) - xk_(i)) ||
+        (s_(i) >= reach && step_bound_(i) < upper_(i) - xk_(i)))
+      step_limited_ = true;
+  }
+}
+
 LsqStatus Slsqp::search_direction() {
+  // The trust box around x_k (SlsqpOptions::step_bound_ratio); +inf where there is none.
+  const auto& ratio = options_.step_bound_ratio;
+  const auto& floor = options_.step_bound_floor;
+  for (Eigen::Index i = 0; ratio.size() != 0 && i < n_; ++i)
+    step_bound_(i) = ratio(i) * std::max(std::abs(xk_(i)), floor.size() != 0 ? floor(i) : 1.0);
   for (Eigen::Index j = 0; j < m_; ++j) {
     const double norm = a_.row(j).norm();
     row_scale_(j) = options_.scale_constraints && norm > 0.0 ? 1.0 / norm : 1.0;
@@ -531,7 +563,7 @@ Request Slsqp::iterate() {
     kkt_k_ = kkt_measure();
     const double fscale = std::max(1.0, std::abs(f_));
     if (h1 < options_.accuracy * fscale && h2 < options_.feasibility_tolerance && !badlin_ &&
-        kkt_k_ < options_.kkt_tolerance)
+        !step_limited_ && kkt_k_ < options_.kkt_tolerance)
       return finish(SlsqpStatus::kConverged, "converged: QP step negligible at a feasible point");
     t0_ = f_ + penalty_term(c_);
     // Predicted change of the merit function: Kraft's gs - sum mu v for a consistent QP
@@ -540,7 +572,8 @@ Request Slsqp::iterate() {
     h3_ = gs - penalty_term(c_) + (badlin_ ? linearized_penalty_term() : 0.0);
     if (h3_ >= 0.0) {
       // No descent direction: accept a KKT point, else reset B (slsqp.md §12.2).
-      if (h2 < options_.feasibility_tolerance && !badlin_ && kkt_k_ < options_.kkt_tolerance)
+      if (h2 < options_.feasibility_tolerance && !badlin_ && !step_limited_ &&
+          kkt_k_ < options_.kkt_tolerance)
         return finish(SlsqpStatus::kConverged,
                       "converged: no descent direction left at a feasible KKT point");
       if (!reset_hessian()) return no_descent();
@@ -610,7 +643,7 @@ Request Slsqp::line_search() {
   const double fscale = std::max(1.0, std::abs(f_));
   pending_test_b_ = (std::abs(f_ - f0_) < options_.accuracy * fscale ||
                      s_.norm() < options_.accuracy * std::max(1.0, x_.norm())) &&
-                    violation < options_.feasibility_tolerance && !badlin_;
+                    violation < options_.feasibility_tolerance && !badlin_ && !step_limited_;
   phase_ = Phase::kGradients;
   request_ = Request::kEvaluateGradients;
   return request_;

@@ -37,6 +37,21 @@ std::vector<std::string> SlsqpOptions::validation_errors() const {
   open_unit("armijo_factor", armijo_factor);
   open_unit("min_step_reduction", min_step_reduction);
   open_unit("nonfinite_step_reduction", nonfinite_step_reduction);
+  for (Eigen::Index i = 0; i < step_bound_ratio.size(); ++i) {
+    if (!(step_bound_ratio(i) > 0.0))
+      errors.push_back(fmt::format(
+          "step_bound_ratio[{}]: {}, expected > 0 (+inf: no bound)", i, step_bound_ratio(i)));
+  }
+  for (Eigen::Index i = 0; i < step_bound_floor.size(); ++i) {
+    if (!(step_bound_floor(i) > 0.0) || !std::isfinite(step_bound_floor(i)))
+      errors.push_back(fmt::format(
+          "step_bound_floor[{}]: {}, expected a finite value > 0", i, step_bound_floor(i)));
+  }
+  if (step_bound_floor.size() != 0 && step_bound_floor.size() != step_bound_ratio.size())
+    errors.push_back(
+        fmt::format("step_bound_floor: {} entries, expected {} (as step_bound_ratio) or none",
+                    step_bound_floor.size(),
+                    step_bound_ratio.size()));
   if (max_iterations < 1)
     errors.push_back(fmt::format("max_iterations: {}, expected >= 1", max_iterations));
   if (max_line_search_trials < 1)

@@ -23,7 +23,9 @@
 // drops all of them when one row is zero), so they continue the solve; iterates never leave
 // the bounds; NaN/Inf trial points are backtracked down to a tiny step, then B is reset;
 // dependent equality rows are dropped; relative stopping tests; "converged" only with the
-// KKT check passed; diverging iterates end "unbounded"; the callback can stop the solve.
+// KKT check passed; diverging iterates end "unbounded"; the callback can stop the solve; an
+// optional trust box relative to each variable limits the QP step
+// (SlsqpOptions::step_bound_ratio).
 #pragma once
 
 #include <Eigen/Core>
@@ -106,6 +108,9 @@ class Slsqp {
   linalg::LsqStatus search_direction();
   linalg::LsqStatus solve_lsq();
   linalg::LsqStatus solve_elastic(double rho, bool quadratic);
+  double step_lower(Eigen::Index i) const;  // QP bounds of d_i: the bounds of x and the box
+  double step_upper(Eigen::Index i) const;
+  void clip_step();  // s_ = sol_ clipped into them; sets step_limited_
   void fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorXd> f);
   double violation_sum(const Eigen::VectorXd& c) const;
   double violation_max(const Eigen::VectorXd& c) const;
@@ -143,6 +148,8 @@ class Slsqp {
   bool badlin_ = false;              // the step comes from the elastic QP
   bool elastic_stationary_ = false;  // the elastic QP at its largest penalty gave no step
   bool hessian_is_identity_ = true;
+  Eigen::VectorXd step_bound_;  // trust-box half-widths Delta_i at x_k (+inf: none)
+  bool step_limited_ = false;   // the box, not a bound of x, limited the last QP step
   bool pending_test_b_ = false;
   double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, t0_ = 0.0, kkt_k_ = 0.0;
   double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set
