@@ -139,6 +139,19 @@ const std::vector<Entry>& entries() {
           if (o.nlp) o.nlp->feasibility_tolerance = v.number;
           return std::string();
         });
+    add("time_step_ratio",
+        Type::kNumber,
+        "0.5",
+        "trust box on the free times: per iteration a time (or a parameter it depends on) "
+        "moves by at most this fraction of its magnitude; 0 = off",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (!(v.number >= 0.0) || !std::isfinite(v.number))
+            return fmt::format("must be finite and at least 0 (0: off), got {}", v.number);
+          o.ocp->time_step_ratio = v.number;
+          return std::string();
+        });
     add("ode_tolerance",
         Type::kNumber,
         "1e-8",

@@ -55,6 +55,10 @@ void SolveOptions::validate() const {
   positive("integral_tolerance", integral_tolerance);
   positive("kkt_tolerance", kkt_tolerance);
   positive("feasibility_tolerance", feasibility_tolerance);
+  if (!(time_step_ratio >= 0.0) || !std::isfinite(time_step_ratio)) {
+    problems.push_back(fmt::format(
+        "time_step_ratio = {} must be finite and at least 0 (0: no bound)", time_step_ratio));
+  }
   if (rk4_step > 1.0) {
     problems.push_back(fmt::format("rk4_step = {} must not exceed 1 (normalized time)", rk4_step));
   }

@@ -14,6 +14,7 @@
 
 #include "check.hpp"
 #include "evaluator.hpp"
+#include "time_step.hpp"
 #include "tomp/error.hpp"
 #include "tomp/ocp/status.hpp"
 
@@ -225,6 +226,10 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   }
   const Eigen::VectorXd start_point =
       options.start.size() != 0 ? tr.to_scaled(options.start) : tr.guess();
+  // The trust box on the free times (SolveOptions::time_step_ratio).
+  auto time_box = detail::time_step_bound(tr, options, start_point);
+  nlp_options.step_bound_ratio = std::move(time_box.ratio);
+  nlp_options.step_bound_floor = std::move(time_box.floor);
   nlp::Slsqp slsqp(tr.num_variables(),
                    tr.num_equalities(),
                    tr.num_inequalities(),

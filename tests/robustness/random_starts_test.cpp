@@ -5,11 +5,11 @@
 // every start: a straight path below the line exists). The distribution of end values and
 // iterations is printed so the note can quote it.
 //
-// Known failures today, listed so that the test fails when one of them starts to pass (then
-// remove it) or when any other start fails: the first line searches of these starts accept
-// t_B -> 0, where every derivative of x(t_B) vanishes; the elastic QP then finds no step and
-// the solve ends "infeasible" at a stationary point of the violation that is not a local
-// minimum of it. The fix (a step bound on free times) belongs to the robustness issue.
+// Without the trust box on free times (SolveOptions::time_step_ratio = 0) four starts (2, 33,
+// 35, 46) end a false "infeasible": their first line searches accept t_B -> 0, where every
+// derivative of x(t_B) vanishes, and the elastic QP finds no step at that stationary point of
+// the violation. With the box (the default) t_B at most halves per iteration and every start
+// converges.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,15 +18,12 @@
 #include <map>
 #include <numbers>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "examples/brachistochrone.hpp"
 
 namespace {
-
-const std::set<int> kKnownFalseInfeasible = {2, 33, 35, 46};
 
 using tomp::examples::brachistochrone_options;
 using tomp::examples::BrachistochroneSetup;
@@ -53,11 +50,6 @@ TEST(RandomStarts, ConstrainedBrachistochroneEndsAtKktPointsFromEveryStart) {
     options.check_solution = false;
     const auto solution = tomp::ocp::solve(problem, options);
     ++statuses[tomp::ocp::to_string(solution.status)];
-    if (kKnownFalseInfeasible.count(start) > 0) {
-      EXPECT_EQ(solution.status, tomp::ocp::SolveStatus::kInfeasible)
-          << "known failure now passes (remove it from the list): start " << start;
-      continue;
-    }
     EXPECT_EQ(solution.status, tomp::ocp::SolveStatus::kConverged)
         << "start " << start << ": " << solution.message;
     if (solution.converged()) {

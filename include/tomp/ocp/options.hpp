@@ -54,6 +54,17 @@ struct SolveOptions {
   /// max(200, 3 n) for n NLP variables: shooting problems with many knots need more
   /// iterations than the paper's small grids.
   int max_iterations = 0;
+  /// Trust box on the free times, per SLSQP iteration: every parameter on which the
+  /// initial, the final or an event time depends (a free time itself, or a factor that
+  /// scales one) moves by at most this fraction of max(|value|, 1% of max(1, |its starting
+  /// value|)) in the NLP's scaled units (nlp::SlsqpOptions::step_bound_ratio). Without it
+  /// the first full QP steps can push a horizon to ~0 (or to its lower bound), where the
+  /// trajectory no longer depends on the controls and the linearized end conditions become
+  /// inconsistent: the solve then ends "infeasible" at a stationary point of the violation
+  /// that is not a minimum of it. The default 0.5 lets a time at most halve (or grow by half)
+  /// per iteration; the box is relative, so it is inactive near a solution and does not
+  /// change where the solve converges. >= 0 and finite; 0 switches it off.
+  double time_step_ratio = 0.5;
   /// SLSQP's KKT test: a stop because f or x no longer changes is "converged" only when the
   /// KKT measure is below this (nlp::SlsqpOptions::kkt_tolerance).
   double kkt_tolerance = 1e-4;
