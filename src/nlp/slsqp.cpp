@@ -420,6 +420,26 @@ void Slsqp::clip_step() {
   }
 }
 
+bool Slsqp::shortened_unboxed_step() {
+  // The box is no constraint of the problem and must not turn a consistent linearization
+  // into an "inconsistent" one (elastic step, penalty memory, no convergence test): when
+  // only the box makes the QP incompatible, the step of the QP without it, shortened into
+  // the box (a shorter first trial of the same direction, with that QP's multipliers).
+  box_work_ = step_bound_;
+  step_bound_.setConstant(kInf);
+  const bool consistent = solve_lsq() == LsqStatus::kOk;
+  step_bound_.swap(box_work_);
+  if (!consistent) return false;
+  double shortening = 1.0;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    if (std::abs(s_(i)) > step_bound_(i))
+      shortening = std::min(shortening, step_bound_(i) / std::abs(s_(i)));
+  }
+  s_ *= shortening;
+  step_limited_ = shortening < 1.0;
+  return true;
+}
+
 LsqStatus Slsqp::search_direction() {
   // The trust box around x_k (SlsqpOptions::step_bound_ratio); +inf where there is none.
   const auto& ratio = options_.step_bound_ratio;
@@ -433,6 +453,8 @@ LsqStatus Slsqp::search_direction() {
   badlin_ = false;
   elastic_stationary_ = false;
   LsqStatus status = solve_lsq();
+  if (status == LsqStatus::kIncompatible && ratio.size() != 0 && shortened_unboxed_step())
+    return LsqStatus::kOk;
   if (status != LsqStatus::kIncompatible && status != LsqStatus::kSingularC) return status;
   // Inconsistent linearization: the elastic QP.
   badlin_ = true;
@@ -567,9 +589,10 @@ Request Slsqp::iterate() {
       return finish(SlsqpStatus::kConverged, "converged: QP step negligible at a feasible point");
     t0_ = f_ + penalty_term(c_);
     // Predicted change of the merit function: Kraft's gs - sum mu v for a consistent QP
-    // (whose step meets the linearized constraints); the elastic step may leave part of the
-    // linearized violation, which the prediction keeps.
-    h3_ = gs - penalty_term(c_) + (badlin_ ? linearized_penalty_term() : 0.0);
+    // (whose step meets the linearized constraints); the elastic step, and a step shortened
+    // into the trust box, may leave part of the linearized violation, which the prediction
+    // keeps.
+    h3_ = gs - penalty_term(c_) + (badlin_ || step_limited_ ? linearized_penalty_term() : 0.0);
     if (h3_ >= 0.0) {
       // No descent direction: accept a KKT point, else reset B (slsqp.md §12.2).
       if (h2 < options_.feasibility_tolerance && !badlin_ && !step_limited_ &&

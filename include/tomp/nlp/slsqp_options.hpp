@@ -118,8 +118,10 @@ struct SlsqpOptions {
   /// at a solution x* it has the half-width ratio * max(|x*_i|, floor_i) > 0 while the QP
   /// steps tend to 0, so near x* it is inactive and never blocks convergence (nor the fast
   /// local rate). It is not a constraint of the problem: its multipliers are discarded
-  /// (they do not enter the KKT measure), and an iteration whose step the box limits is
-  /// never taken as a "negligible step" or "no descent" convergence.
+  /// (they do not enter the KKT measure), an iteration whose step the box limits is never
+  /// taken as a "negligible step" or "no descent" convergence, and when only the box makes
+  /// the linearized constraints inconsistent, the step of the QP without the box is
+  /// shortened into it instead of switching to the elastic QP.
   Eigen::VectorXd step_bound_ratio{};
   /// Floor of the magnitude in the trust box above (n entries, each finite and > 0; empty:
   /// 1 for every variable), in the units of x: a variable at or near 0 may still move by
