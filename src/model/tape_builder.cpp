@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
+
+#include "tomp/error.hpp"
 
 namespace tomp::model {
 
@@ -79,6 +82,8 @@ const char* to_string(Op op) {
       return "sin";
     case Op::kCos:
       return "cos";
+    case Op::kSinCos:
+      return "sincos";
     case Op::kTan:
       return "tan";
     case Op::kAsin:
@@ -115,6 +120,22 @@ const char* to_string(Op op) {
       return "max";
     case Op::kSelect:
       return "if";
+    case Op::kMulAdd:
+      return "muladd";
+    case Op::kMulSub:
+      return "mulsub";
+    case Op::kSubMul:
+      return "submul";
+    case Op::kMulMul:
+      return "mulmul";
+    case Op::kMulCMul:
+      return "mulcmul";
+    case Op::kMulCAdd:
+      return "mulcadd";
+    case Op::kMulCSub:
+      return "mulcsub";
+    case Op::kSubMulC:
+      return "submulc";
   }
   return "unknown";
 }
@@ -130,12 +151,47 @@ int num_operands(Op op) {
     case Op::kHypot:
     case Op::kMin:
     case Op::kMax:
+    case Op::kMulCMul:
+    case Op::kMulCAdd:
+    case Op::kMulCSub:
+    case Op::kSubMulC:
       return 2;
     case Op::kSelect:
+    case Op::kMulAdd:
+    case Op::kMulSub:
+    case Op::kSubMul:
+    case Op::kMulMul:
       return 3;
     default:
       return 1;
   }
+}
+
+bool has_immediate(Op op) {
+  switch (op) {
+    case Op::kPowInt:
+    case Op::kAddC:
+    case Op::kSubC:
+    case Op::kCSub:
+    case Op::kMulC:
+    case Op::kDivC:
+    case Op::kCDiv:
+    case Op::kMulCMul:
+    case Op::kMulCAdd:
+    case Op::kMulCSub:
+    case Op::kSubMulC:
+      return true;
+    default:
+      return false;
+  }
+}
+
+int num_elementary(Op op) { return op == Op::kSinCos || op >= Op::kMulAdd ? 2 : 1; }
+
+int Tape::num_operations() const {
+  int count = 0;
+  for (const Instruction& ins : code_) count += num_elementary(ins.op);
+  return count;
 }
 
 bool Tape::output_is_constant(int i, double* value) const {
@@ -153,13 +209,13 @@ std::string Tape::listing() const {
   std::string text;
   for (const auto& [reg, value] : constants_) text += fmt::format("r{} = {}\n", reg, value);
   for (const Instruction& ins : code_) {
-    text += fmt::format("r{} = {} r{}", ins.out, to_string(ins.op), ins.a);
+    text += fmt::format("r{}", ins.out);
+    if (ins.op == Op::kSinCos) text += fmt::format(", r{}", ins.out + 1);  // sine, cosine
+    text += fmt::format(" = {} r{}", to_string(ins.op), ins.a);
     const int n = num_operands(ins.op);
     if (n >= 2) text += fmt::format(" r{}", ins.b);
     if (n >= 3) text += fmt::format(" r{}", ins.c);
-    if (ins.op == Op::kPowInt || (ins.op >= Op::kAddC && ins.op <= Op::kCDiv)) {
-      text += fmt::format(" {}", ins.imm);
-    }
+    if (has_immediate(ins.op)) text += fmt::format(" {}", ins.imm);
     text += "\n";
   }
   for (std::size_t i = 0; i < outputs_.size(); ++i) {
@@ -346,6 +402,10 @@ Value TapeBuilder::compile_call(const Expression& expression,
 }
 
 Value TapeBuilder::apply(Op op, Value a, Value b, Value c, double imm) {
+  if (op == Op::kSinCos) {
+    // Two results: formed by finish() from sin and cos, never applied.
+    throw InvalidArgument("TapeBuilder::apply: kSinCos is not an operation of expressions");
+  }
   const int n = num_operands(op);
   const bool all_constant = a.constant && (n < 2 || b.constant) && (n < 3 || c.constant);
   if (all_constant) {
@@ -426,6 +486,80 @@ Value TapeBuilder::emit(Op op, Value a, Value b, Value c, double imm) {
   return Value{.constant = false, .id = id};
 }
 
+void TapeBuilder::fuse(std::vector<char>& live) {
+  const auto count = nodes_.size();
+  const auto first = static_cast<std::size_t>(Value::kFirstInstruction);
+  auto node_of = [&](const Value& v) -> std::ptrdiff_t {
+    if (v.constant || static_cast<std::size_t>(v.id) < first) return -1;
+    return static_cast<std::ptrdiff_t>(static_cast<std::size_t>(v.id) - first);
+  };
+  std::vector<int> uses(count, 0);
+  for (const Value& v : outputs_) {
+    if (const auto j = node_of(v); j >= 0) ++uses[static_cast<std::size_t>(j)];
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (live[i] == 0) continue;
+    const NodeData& node = nodes_[i];
+    const int n = num_operands(node.op);
+    for (const Value* v : {&node.a, &node.b, &node.c}) {
+      if (v == &node.b && n < 2) break;
+      if (v == &node.c && n < 3) break;
+      if (const auto j = node_of(*v); j >= 0) ++uses[static_cast<std::size_t>(j)];
+    }
+  }
+  // The producer of operand v when it is a product (kMul or kMulC) used only here.
+  auto product = [&](const Value& v) -> NodeData* {
+    const auto j = node_of(v);
+    if (j < 0) return nullptr;
+    const auto k = static_cast<std::size_t>(j);
+    NodeData& p = nodes_[k];
+    if (uses[k] != 1 || (p.op != Op::kMul && p.op != Op::kMulC)) return nullptr;
+    return &p;
+  };
+  // Consumers in order; a producer fused into its consumer is dead. IEEE addition and
+  // multiplication are commutative bit for bit (also on dual numbers, whose derivative
+  // parts are sums of products), so c + a*b is fused as a*b + c.
+  for (std::size_t i = 0; i < count; ++i) {
+    if (live[i] == 0) continue;
+    NodeData& node = nodes_[i];
+    if (node.op != Op::kAdd && node.op != Op::kSub && node.op != Op::kMul) continue;
+    // The product operand: a (any operation), else b (c - a*b for a subtraction).
+    const bool first_operand = product(node.a) != nullptr;
+    const Value& operand = first_operand ? node.a : node.b;
+    NodeData* p = product(operand);
+    if (p == nullptr) continue;
+    const Value other = first_operand ? node.b : node.a;
+    const auto j = static_cast<std::size_t>(node_of(operand));
+    const bool by_constant = p->op == Op::kMulC;
+    Op fused = Op::kAdd;
+    switch (node.op) {
+      case Op::kAdd:
+        fused = by_constant ? Op::kMulCAdd : Op::kMulAdd;
+        break;
+      case Op::kSub:
+        fused = first_operand ? (by_constant ? Op::kMulCSub : Op::kMulSub)
+                              : (by_constant ? Op::kSubMulC : Op::kSubMul);
+        break;
+      default:
+        fused = by_constant ? Op::kMulCMul : Op::kMulMul;
+        break;
+    }
+    // Operands: the product's, then the other one (kMulC's constant becomes imm).
+    const NodeData product_node = *p;
+    node.op = fused;
+    node.a = product_node.a;
+    if (by_constant) {
+      node.b = other;
+      node.c = {};
+      node.imm = product_node.imm;
+    } else {
+      node.b = product_node.b;
+      node.c = other;
+    }
+    live[j] = 0;
+  }
+}
+
 Tape TapeBuilder::finish() {
   const auto count = nodes_.size();
   const auto first = static_cast<std::size_t>(Value::kFirstInstruction);
@@ -449,6 +583,7 @@ Tape TapeBuilder::finish() {
     if (n >= 2) mark(node.b);
     if (n >= 3) mark(node.c);
   }
+  fuse(live);
   std::vector<int> used_inputs;
   for (int i = 0; i < num_inputs_; ++i) {
     if (live_input[static_cast<std::size_t>(i)] != 0) used_inputs.push_back(i);
@@ -476,6 +611,24 @@ Tape TapeBuilder::finish() {
   for (const Value& v : outputs_) {
     if (v.constant) constant_reg(v.number);
   }
+  // sin(x) and cos(x) of the same x become one kSinCos at the first of the two (x is
+  // defined before both); `partner` maps each to the other, -1 for the rest.
+  std::vector<std::ptrdiff_t> partner(count, -1);
+  {
+    std::map<int, std::size_t> sine, cosine;  // operand id -> live node
+    for (std::size_t i = 0; i < count; ++i) {
+      const NodeData& node = nodes_[i];
+      if (live[i] == 0 || node.a.constant) continue;
+      if (node.op == Op::kSin) sine.emplace(node.a.id, i);
+      if (node.op == Op::kCos) cosine.emplace(node.a.id, i);
+    }
+    for (const auto& [operand_id, s] : sine) {
+      if (const auto it = cosine.find(operand_id); it != cosine.end()) {
+        partner[s] = static_cast<std::ptrdiff_t>(it->second);
+        partner[it->second] = static_cast<std::ptrdiff_t>(s);
+      }
+    }
+  }
   std::vector<int> reg(count, 0);
   auto operand = [&](const Value& v) {
     if (v.constant) return constant_reg(v.number);
@@ -486,13 +639,23 @@ Tape TapeBuilder::finish() {
   for (std::size_t i = 0; i < count; ++i) {
     if (live[i] == 0) continue;
     const NodeData& node = nodes_[i];
+    const auto other = partner[i];
+    if (other >= 0 && static_cast<std::size_t>(other) < i) continue;  // fused into `other`
     const int n = num_operands(node.op);
     Instruction ins{.op = node.op, .out = 0, .a = operand(node.a), .b = 0, .c = 0, .imm = node.imm};
     // Unused operand slots repeat a, a register that is always set.
     ins.b = n >= 2 ? operand(node.b) : ins.a;
     ins.c = n >= 3 ? operand(node.c) : ins.a;
     ins.out = next_register;
-    reg[i] = next_register++;
+    if (other >= 0) {
+      ins.op = Op::kSinCos;
+      const bool is_sine = node.op == Op::kSin;
+      reg[i] = next_register + (is_sine ? 0 : 1);
+      reg[static_cast<std::size_t>(other)] = next_register + (is_sine ? 1 : 0);
+      next_register += 2;
+    } else {
+      reg[i] = next_register++;
+    }
     code.push_back(ins);
   }
   std::vector<int> outputs;

@@ -19,6 +19,7 @@ namespace {
 
 using tomp::ParseError;
 using tomp::model::Expression;
+using tomp::model::Op;
 using tomp::model::parse_expression;
 using tomp::model::Scope;
 using tomp::model::Symbol;
@@ -148,16 +149,17 @@ TEST(Tape, ExactSimplifications) {
 }
 
 TEST(Tape, CommonSubexpressionsAreComputedOnce) {
+  // Counted in elementary operations (num_operations), which fusion does not change.
   // sin(theta) appears three times, v*... twice in the brachistochrone-like outputs.
   const Tape shared = compile({"y*cos(x)", "y*sin(x)", "sin(x)", "y*sin(x) + 1"});
-  // cos, sin, mul, mul, addc: five instructions for four outputs.
-  EXPECT_EQ(shared.num_instructions(), 5);
+  // cos, sin, mul, mul, addc: five operations for four outputs.
+  EXPECT_EQ(shared.num_operations(), 5);
   // Commutative operands are recognised: x*y and y*x are one product.
-  EXPECT_EQ(compile({"x*y + y*x"}).num_instructions(), 2);
-  EXPECT_EQ(compile({"(x+y)^2 + (y+x)^2"}).num_instructions(), 3);
+  EXPECT_EQ(compile({"x*y + y*x"}).num_operations(), 2);
+  EXPECT_EQ(compile({"(x+y)^2 + (y+x)^2"}).num_operations(), 3);
   // A definition used twice is compiled once.
   const TestScope scope(std::map<std::string, std::string>{{"s", "sin(x)*z"}});
-  EXPECT_EQ(compile({"s + s*s"}, scope).num_instructions(), 4);  // sin, mul, square, add
+  EXPECT_EQ(compile({"s + s*s"}, scope).num_operations(), 4);  // sin, mul, square, add
 }
 
 TEST(Tape, DeadCodeIsRemoved) {
@@ -216,6 +218,111 @@ TEST(Tape, DualEvaluationGivesExactDerivatives) {
     expect_dual_matches<tomp::ad::Dual<3>>(text);
     expect_dual_matches<tomp::ad::Dual<16>>(text);
   }
+}
+
+// The tape of `text` (one output) against f, the same expression written in C++ with the
+// same association: bitwise equal on double, and in value and every derivative on Dual<3>
+// and Dual<16>. Fused instructions compute exactly the operations they replace.
+template <class F>
+void expect_exact(const std::string& text, F f) {
+  SCOPED_TRACE(text);
+  const Tape tape = compile({text});
+  const double in[3] = {0.7, -1.3, 2.1};
+  EXPECT_EQ(eval(tape, in[0], in[1], in[2]), f(in[0], in[1], in[2]));
+  auto check_dual = [&]<class D>(D) {
+    D x[3];
+    for (int i = 0; i < 3; ++i) x[i] = D::variable(in[i], i);
+    D result;
+    tape.evaluate<D>([&](int i) -> const D& { return x[i]; }, &result);
+    const D expected = f(x[0], x[1], x[2]);
+    EXPECT_EQ(result.value(), expected.value());
+    for (int i = 0; i < D::num_directions(); ++i) {
+      EXPECT_EQ(result.derivative(i), expected.derivative(i)) << "direction " << i;
+    }
+  };
+  check_dual(tomp::ad::Dual<3>());
+  check_dual(tomp::ad::Dual<16>());
+}
+
+std::vector<Op> ops_of(const std::string& text) {
+  std::vector<Op> ops;
+  const Tape tape = compile({text});
+  for (const auto& ins : tape.code()) ops.push_back(ins.op);
+  return ops;
+}
+
+TEST(Tape, ProductsFuseIntoTheirOnlyUse) {
+  EXPECT_EQ(ops_of("x*y + z"), std::vector<Op>{Op::kMulAdd});
+  EXPECT_EQ(ops_of("z + x*y"), std::vector<Op>{Op::kMulAdd});
+  EXPECT_EQ(ops_of("x*y - z"), std::vector<Op>{Op::kMulSub});
+  EXPECT_EQ(ops_of("z - x*y"), std::vector<Op>{Op::kSubMul});
+  EXPECT_EQ(ops_of("x*y*z"), std::vector<Op>{Op::kMulMul});
+  EXPECT_EQ(ops_of("z*(x*y)"), std::vector<Op>{Op::kMulMul});
+  EXPECT_EQ(ops_of("3*x*y"), std::vector<Op>{Op::kMulCMul});
+  EXPECT_EQ(ops_of("y*(x*3)"), std::vector<Op>{Op::kMulCMul});
+  EXPECT_EQ(ops_of("2*x + y"), std::vector<Op>{Op::kMulCAdd});
+  EXPECT_EQ(ops_of("y + x*2"), std::vector<Op>{Op::kMulCAdd});
+  EXPECT_EQ(ops_of("2*x - y"), std::vector<Op>{Op::kMulCSub});
+  EXPECT_EQ(ops_of("y - 2*x"), std::vector<Op>{Op::kSubMulC});
+  // A chain fuses pairwise: (x*y + z) is one instruction, its product with... stays a mul.
+  EXPECT_EQ(ops_of("(x*y + z)*x"), (std::vector<Op>{Op::kMulAdd, Op::kMul}));
+  // A product used twice is computed once and not fused.
+  EXPECT_EQ(ops_of("x*y + sin(x*y)"), (std::vector<Op>{Op::kMul, Op::kSin, Op::kAdd}));
+  // An output is a use: x*y stays its own instruction.
+  EXPECT_EQ(compile({"x*y", "x*y + z"}).num_instructions(), 2);
+  const Tape tape = compile({"x*y + z", "2*x - y"});
+  EXPECT_EQ(tape.num_operations(), 4);
+  EXPECT_EQ(tape.listing(),
+            "r3 = muladd r0 r1 r2\n"
+            "r4 = mulcsub r0 r1 2\n"
+            "out0 = r3\n"
+            "out1 = r4\n");
+}
+
+TEST(Tape, FusedInstructionsAreExact) {
+  expect_exact("x*y + z", [](const auto& x, const auto& y, const auto& z) { return x * y + z; });
+  expect_exact("z + x*y", [](const auto& x, const auto& y, const auto& z) { return z + x * y; });
+  expect_exact("x*y - z", [](const auto& x, const auto& y, const auto& z) { return x * y - z; });
+  expect_exact("z - x*y", [](const auto& x, const auto& y, const auto& z) { return z - x * y; });
+  expect_exact("x*y*z", [](const auto& x, const auto& y, const auto& z) { return x * y * z; });
+  expect_exact("z*(x*y)", [](const auto& x, const auto& y, const auto& z) { return z * (x * y); });
+  expect_exact("0.3*x*y", [](const auto& x, const auto& y, const auto&) { return 0.3 * x * y; });
+  expect_exact("y*(x*0.3)",
+               [](const auto& x, const auto& y, const auto&) { return y * (x * 0.3); });
+  expect_exact("0.3*x + y", [](const auto& x, const auto& y, const auto&) { return 0.3 * x + y; });
+  expect_exact("y + x*0.3", [](const auto& x, const auto& y, const auto&) { return y + x * 0.3; });
+  expect_exact("0.3*x - y", [](const auto& x, const auto& y, const auto&) { return 0.3 * x - y; });
+  expect_exact("y - 0.3*x", [](const auto& x, const auto& y, const auto&) { return y - 0.3 * x; });
+  expect_exact("sin(x)*y + cos(x)*z", [](const auto& x, const auto& y, const auto& z) {
+    using std::cos, std::sin, tomp::cos, tomp::sin;
+    return sin(x) * y + cos(x) * z;
+  });
+  expect_exact("(x*y - z*x)/(z*0.7 + y*y*x)", [](const auto& x, const auto& y, const auto& z) {
+    return (x * y - z * x) / (z * 0.7 + y * y * x);
+  });
+}
+
+TEST(Tape, SineAndCosineOfOneArgumentAreOneInstruction) {
+  const Tape tape = compile({"sin(x) + cos(x)"});
+  EXPECT_EQ(tape.listing(),
+            "r3, r4 = sincos r0\n"
+            "r5 = add r3 r4\n"
+            "out0 = r5\n");
+  EXPECT_EQ(tape.num_operations(), 3);
+  // Cosine first: the pair sits where the first of the two was; r3 is still the sine.
+  EXPECT_EQ(compile({"cos(y)*2 - sin(y)"}).listing(),
+            "r3, r4 = sincos r1\n"
+            "r5 = mulcsub r4 r3 2\n"
+            "out0 = r5\n");
+  // Different arguments are not paired.
+  EXPECT_EQ(ops_of("sin(x) + cos(y)"), (std::vector<Op>{Op::kSin, Op::kCos, Op::kAdd}));
+  expect_exact("cos(y)*2 - sin(y)", [](const auto&, const auto& y, const auto&) {
+    using std::cos, std::sin, tomp::cos, tomp::sin;
+    return cos(y) * 2.0 - sin(y);
+  });
+  // sincos is no operation of expressions.
+  TapeBuilder builder(1);
+  EXPECT_THROW(builder.apply(Op::kSinCos, builder.input(0)), tomp::InvalidArgument);
 }
 
 TEST(Tape, ConcurrentEvaluationIsSafe) {

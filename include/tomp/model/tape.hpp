@@ -49,6 +49,7 @@ enum class Op : std::uint8_t {
   kCDiv,    ///< imm / a
   kSin,
   kCos,
+  kSinCos,  ///< out = sin(a), out + 1 = cos(a): two registers (one sincos call)
   kTan,
   kAsin,
   kAcos,
@@ -67,6 +68,18 @@ enum class Op : std::uint8_t {
   kMin,     ///< min(a, b)
   kMax,     ///< max(a, b)
   kSelect,  ///< if(a, b, c): b where a > 0, else c
+  // Fused instructions, formed by TapeBuilder::finish() from an operation whose only use
+  // is the next one. Each computes exactly the composition it replaces (same operations,
+  // same order, same rounding), so fusing never changes a result; it saves an instruction
+  // dispatch and the store and reload of the intermediate.
+  kMulAdd,   ///< (a * b) + c
+  kMulSub,   ///< (a * b) - c
+  kSubMul,   ///< c - (a * b)
+  kMulMul,   ///< (a * b) * c
+  kMulCMul,  ///< (a * imm) * b
+  kMulCAdd,  ///< (a * imm) + b
+  kMulCSub,  ///< (a * imm) - b
+  kSubMulC,  ///< b - (a * imm)
 };
 
 /// The name of an operation, for listings ("add", "sin", "mulc", ...).
@@ -75,8 +88,16 @@ const char* to_string(Op op);
 /// Number of register operands of an operation (1, 2 or 3).
 int num_operands(Op op);
 
-/// One instruction: registers[out] = op(registers[a], registers[b], registers[c], imm).
-/// Operand slots an operation does not use repeat a.
+/// True when an operation uses its constant operand `imm`.
+bool has_immediate(Op op);
+
+/// Number of elementary operations an instruction computes: 2 for kSinCos and the fused
+/// instructions, 1 for the others.
+int num_elementary(Op op);
+
+/// One instruction: registers[out] = op(registers[a], registers[b], registers[c], imm)
+/// (kSinCos also writes registers[out + 1]). Operand slots an operation does not use
+/// repeat a.
 struct Instruction {
   Op op = Op::kAdd;
   std::int32_t out = 0;
@@ -86,92 +107,202 @@ struct Instruction {
   double imm = 0.0;
 };
 
-/// Applies one operation to scalars of type T. The single definition used by evaluation
-/// and by constant folding, so that a folded constant is exactly what the tape computes.
+namespace detail {
+
+/// out = f(*a): the result written in place. `out` never overlaps an operand (the tape is
+/// single assignment), which __restrict tells the compiler, so that a dual number is
+/// computed straight into its register instead of into a temporary that is then copied
+/// (a third of the time per instruction on Dual<16>).
+template <class T, class F>
+[[gnu::always_inline]] inline void unary(T* __restrict out, const T* __restrict a, F f) {
+  *out = f(*a);
+}
+/// out = f(*a, *b), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void binary(T* __restrict out,
+                                          const T* __restrict a,
+                                          const T* __restrict b,
+                                          F f) {
+  *out = f(*a, *b);
+}
+/// out = f(*a, *b, *c), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void ternary(
+    T* __restrict out, const T* __restrict a, const T* __restrict b, const T* __restrict c, F f) {
+  *out = f(*a, *b, *c);
+}
+
+/// out[0] = sin(*a), out[1] = cos(*a), in place as unary() (in one function, so that the
+/// compiler sees the two calls of one argument).
 template <class T>
-inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
+[[gnu::always_inline]] inline void sine_cosine(T* __restrict out, const T* __restrict a) {
+  using std::cos, std::sin;
+  out[0] = sin(*a);
+  out[1] = cos(*a);
+}
+
+/// Executes instruction `ins` on the registers r of scalar type T. The single definition
+/// used by evaluation and by constant folding, so that a folded constant is exactly what
+/// the tape computes. Each case reads only the operands it uses.
+template <class T>
+[[gnu::always_inline]] inline void execute(const Instruction& ins, T* r) {
   using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
       std::hypot, std::log, std::log10, std::pow, std::sin, std::sinh, std::sqrt, std::tan,
       std::tanh;
   using tomp::max, tomp::min, tomp::select, tomp::sign;
-  switch (op) {
+  T* out = r + ins.out;
+  const T* a = r + ins.a;
+  const double imm = ins.imm;
+  switch (ins.op) {
     case Op::kAdd:
-      return a + b;
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x + y; });
+      return;
     case Op::kSub:
-      return a - b;
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x - y; });
+      return;
     case Op::kMul:
-      return a * b;
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x * y; });
+      return;
     case Op::kDiv:
-      return a / b;
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x / y; });
+      return;
     case Op::kNeg:
-      return -a;
+      unary(out, a, [](const T& x) { return -x; });
+      return;
     case Op::kSquare:
-      return a * a;
+      unary(out, a, [](const T& x) { return x * x; });
+      return;
     case Op::kPowInt:
-      if constexpr (std::is_same_v<T, double>) {
-        return std::pow(a, imm);
-      } else {
-        return pow(a, static_cast<int>(imm));
-      }
+      unary(out, a, [imm](const T& x) {
+        if constexpr (std::is_same_v<T, double>) {
+          return std::pow(x, imm);
+        } else {
+          return pow(x, static_cast<int>(imm));
+        }
+      });
+      return;
     case Op::kPow:
-      return pow(a, b);
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return pow(x, y); });
+      return;
     case Op::kAddC:
-      return a + imm;
+      unary(out, a, [imm](const T& x) { return x + imm; });
+      return;
     case Op::kSubC:
-      return a - imm;
+      unary(out, a, [imm](const T& x) { return x - imm; });
+      return;
     case Op::kCSub:
-      return imm - a;
+      unary(out, a, [imm](const T& x) { return imm - x; });
+      return;
     case Op::kMulC:
-      return a * imm;
+      unary(out, a, [imm](const T& x) { return x * imm; });
+      return;
     case Op::kDivC:
-      return a / imm;
+      unary(out, a, [imm](const T& x) { return x / imm; });
+      return;
     case Op::kCDiv:
-      return imm / a;
+      unary(out, a, [imm](const T& x) { return imm / x; });
+      return;
     case Op::kSin:
-      return sin(a);
+      unary(out, a, [](const T& x) { return sin(x); });
+      return;
     case Op::kCos:
-      return cos(a);
+      unary(out, a, [](const T& x) { return cos(x); });
+      return;
+    case Op::kSinCos:
+      // Written as the two functions of one operand: the compiler computes them with one
+      // sincos call, as it does for sin(x) and cos(x) in C++ code (glibc's sincos gives
+      // sin's and cos's values bit for bit).
+      sine_cosine(out, a);
+      return;
     case Op::kTan:
-      return tan(a);
+      unary(out, a, [](const T& x) { return tan(x); });
+      return;
     case Op::kAsin:
-      return asin(a);
+      unary(out, a, [](const T& x) { return asin(x); });
+      return;
     case Op::kAcos:
-      return acos(a);
+      unary(out, a, [](const T& x) { return acos(x); });
+      return;
     case Op::kAtan:
-      return atan(a);
+      unary(out, a, [](const T& x) { return atan(x); });
+      return;
     case Op::kSinh:
-      return sinh(a);
+      unary(out, a, [](const T& x) { return sinh(x); });
+      return;
     case Op::kCosh:
-      return cosh(a);
+      unary(out, a, [](const T& x) { return cosh(x); });
+      return;
     case Op::kTanh:
-      return tanh(a);
+      unary(out, a, [](const T& x) { return tanh(x); });
+      return;
     case Op::kExp:
-      return exp(a);
+      unary(out, a, [](const T& x) { return exp(x); });
+      return;
     case Op::kLog:
-      return log(a);
+      unary(out, a, [](const T& x) { return log(x); });
+      return;
     case Op::kLog10:
-      return log10(a);
+      unary(out, a, [](const T& x) { return log10(x); });
+      return;
     case Op::kSqrt:
-      return sqrt(a);
+      unary(out, a, [](const T& x) { return sqrt(x); });
+      return;
     case Op::kAbs:
-      return abs(a);
+      unary(out, a, [](const T& x) { return abs(x); });
+      return;
     case Op::kSign:
-      return T(sign(a));
+      unary(out, a, [](const T& x) { return T(sign(x)); });
+      return;
     case Op::kAtan2:
-      return atan2(a, b);
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return atan2(x, y); });
+      return;
     case Op::kHypot:
-      return hypot(a, b);
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return hypot(x, y); });
+      return;
     case Op::kMin:
-      return min(a, b);
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return min(x, y); });
+      return;
     case Op::kMax:
-      return max(a, b);
+      binary(out, a, r + ins.b, [](const T& x, const T& y) { return max(x, y); });
+      return;
     case Op::kSelect:
-      return select(a, b, c);
+      *out = select(*a, r[ins.b], r[ins.c]);
+      return;
+    case Op::kMulAdd:
+      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
+        return x * y + z;
+      });
+      return;
+    case Op::kMulSub:
+      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
+        return x * y - z;
+      });
+      return;
+    case Op::kSubMul:
+      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
+        return z - x * y;
+      });
+      return;
+    case Op::kMulMul:
+      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
+        return x * y * z;
+      });
+      return;
+    case Op::kMulCMul:
+      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm * y; });
+      return;
+    case Op::kMulCAdd:
+      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm + y; });
+      return;
+    case Op::kMulCSub:
+      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm - y; });
+      return;
+    case Op::kSubMulC:
+      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
+      return;
   }
-  return T(std::nan(""));
+  *out = T(std::nan(""));
 }
-
-namespace detail {
 
 /// The calling thread's work registers for scalar type T (see the header comment).
 template <class T>
@@ -181,15 +312,15 @@ std::vector<T>& work_registers(std::size_t size) {
   return registers;
 }
 
-/// The calling thread's register addresses for scalar type T.
-template <class T>
-std::vector<const T*>& work_pointers(std::size_t size) {
-  thread_local std::vector<const T*> pointers;
-  if (pointers.size() < size) pointers.resize(size);
-  return pointers;
-}
-
 }  // namespace detail
+
+/// Applies one operation to scalars of type T (detail::execute; kSinCos gives the sine).
+template <class T>
+inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
+  T r[5] = {a, b, c, T(), T()};
+  detail::execute<T>(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .imm = imm}, r);
+  return r[3];
+}
 
 /// A compiled program; see the header comment. Build one with TapeBuilder.
 class Tape {
@@ -208,36 +339,19 @@ class Tape {
         outputs_(std::move(outputs)),
         num_registers_(num_registers) {}
 
-  /// Evaluates the program: `load(i)` returns input i (convertible to T; a reference to a T
-  /// is read in place, without a copy) and is called once for every input the program uses;
-  /// writes num_outputs() values to out.
+  /// Evaluates the program: `load(i)` returns input i (convertible to T) and is called once
+  /// for every input the program uses; writes num_outputs() values to out. The inputs are
+  /// copied into the registers: a few copies per call are cheaper than reaching every
+  /// operand through a table of addresses.
   template <class T, class Load>
   void evaluate(Load&& load, T* out) const {
-    const auto size = static_cast<std::size_t>(num_registers_);
-    T* r = detail::work_registers<T>(size).data();
-    if constexpr (std::is_arithmetic_v<T> || !std::is_lvalue_reference_v<decltype(load(0))>) {
-      // Plain numbers are cheaper to copy into the registers than to reach through pointers.
-      for (const int input : used_inputs_) r[input] = load(input);
-      for (const auto& [reg, value] : constants_) r[reg] = T(value);
-      for (const Instruction& ins : code_) {
-        r[ins.out] = apply<T>(ins.op, r[ins.a], r[ins.b], r[ins.c], ins.imm);
-      }
-      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
-    } else {
-      // Dual numbers (17 or more doubles each) are read where they are: p[i] is the address
-      // of register i, the caller's variable for an input.
-      const T** p = detail::work_pointers<T>(size).data();
-      for (const int input : used_inputs_) p[input] = &load(input);
-      for (const auto& [reg, value] : constants_) {
-        r[reg] = T(value);
-        p[reg] = r + reg;
-      }
-      for (const Instruction& ins : code_) {
-        r[ins.out] = apply<T>(ins.op, *p[ins.a], *p[ins.b], *p[ins.c], ins.imm);
-        p[ins.out] = r + ins.out;
-      }
-      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = *p[outputs_[i]];
+    T* r = detail::work_registers<T>(static_cast<std::size_t>(num_registers_)).data();
+    for (const int input : used_inputs_) r[input] = load(input);
+    for (const auto& [reg, value] : constants_) r[reg] = T(value);
+    for (const Instruction& ins : code_) {
+      detail::execute<T>(ins, r);
     }
+    for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
   }
 
   /// Number of inputs (the input registers).
@@ -246,6 +360,10 @@ class Tape {
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
   /// Number of instructions.
   int num_instructions() const { return static_cast<int>(code_.size()); }
+  /// Number of elementary operations the instructions compute (a fused instruction or a
+  /// kSinCos counts 2): the measure of common-subexpression elimination and folding,
+  /// independent of fusion.
+  int num_operations() const;
   /// Number of constant registers.
   int num_constants() const { return static_cast<int>(constants_.size()); }
   /// Number of registers (inputs, constants, instruction results).

@@ -8,7 +8,10 @@
 //   - common-subexpression elimination: an operation already on the tape with the same
 //     operands is not emitted twice (within an expression, across the outputs of the
 //     tape, and across the uses of a definition, which is compiled once per tape);
-//   - dead-code elimination: finish() keeps only what the outputs need.
+//   - dead-code elimination: finish() keeps only what the outputs need;
+//   - fusion in finish(): a product used only by an addition, subtraction or product is
+//     computed in that instruction (kMulAdd, ...; exactly the same operations), and sin(x)
+//     and cos(x) of one x become one kSinCos.
 //
 //     class MyScope : public tomp::model::Scope { ... };   // "x" -> input 0
 //     tomp::model::TapeBuilder builder(1);
@@ -128,7 +131,8 @@ class TapeBuilder {
   Value input(int i);
   /// A constant.
   static Value constant(double number) { return Value{.constant = true, .number = number}; }
-  /// The value of op(a, b, c; imm), folded, simplified or shared where possible.
+  /// The value of op(a, b, c; imm), folded, simplified or shared where possible. Not for
+  /// kSinCos (InvalidArgument): finish() forms it from a sin and a cos of one operand.
   Value apply(Op op, Value a, Value b = {}, Value c = {}, double imm = 0.0);
 
   /// The ParseError for `what` at `column` of `expression`; when the error arises inside a
@@ -155,6 +159,8 @@ class TapeBuilder {
   Value compile_name(const Expression& expression, const Node& node, const Scope& scope);
   Value compile_call(const Expression& expression, const Node& node, const Scope& scope);
   Value emit(Op op, Value a, Value b, Value c, double imm);
+  // Fuses products into the one operation that uses them (kMulAdd, ...), see tape.hpp.
+  void fuse(std::vector<char>& live);
 
   int num_inputs_ = 0;
   std::vector<NodeData> nodes_;  // the instructions; node id kFirstInstruction + index
