@@ -20,7 +20,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -141,167 +143,210 @@ template <class T>
   out[1] = cos(*a);
 }
 
-/// Executes instruction `ins` on the registers r of scalar type T. The single definition
-/// used by evaluation and by constant folding, so that a folded constant is exactly what
-/// the tape computes. Each case reads only the operands it uses.
-template <class T>
+/// Executes instruction `ins` (operation kOp) on the registers r of scalar type T. The
+/// single definition of every operation, used by evaluation and by constant folding, so
+/// that a folded constant is exactly what the tape computes. Each operation reads only
+/// the operands it uses.
+template <Op kOp, class T>
 [[gnu::always_inline]] inline void execute(const Instruction& ins, T* r) {
   using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
       std::hypot, std::log, std::log10, std::pow, std::sin, std::sinh, std::sqrt, std::tan,
       std::tanh;
   using tomp::max, tomp::min, tomp::select, tomp::sign;
   T* out = r + ins.out;
-  const T* a = r + ins.a;
-  const double imm = ins.imm;
-  switch (ins.op) {
-    case Op::kAdd:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x + y; });
-      return;
-    case Op::kSub:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x - y; });
-      return;
-    case Op::kMul:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x * y; });
-      return;
-    case Op::kDiv:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return x / y; });
-      return;
-    case Op::kNeg:
-      unary(out, a, [](const T& x) { return -x; });
-      return;
-    case Op::kSquare:
-      unary(out, a, [](const T& x) { return x * x; });
-      return;
-    case Op::kPowInt:
-      unary(out, a, [imm](const T& x) {
-        if constexpr (std::is_same_v<T, double>) {
-          return std::pow(x, imm);
-        } else {
-          return pow(x, static_cast<int>(imm));
-        }
-      });
-      return;
-    case Op::kPow:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return pow(x, y); });
-      return;
-    case Op::kAddC:
-      unary(out, a, [imm](const T& x) { return x + imm; });
-      return;
-    case Op::kSubC:
-      unary(out, a, [imm](const T& x) { return x - imm; });
-      return;
-    case Op::kCSub:
-      unary(out, a, [imm](const T& x) { return imm - x; });
-      return;
-    case Op::kMulC:
-      unary(out, a, [imm](const T& x) { return x * imm; });
-      return;
-    case Op::kDivC:
-      unary(out, a, [imm](const T& x) { return x / imm; });
-      return;
-    case Op::kCDiv:
-      unary(out, a, [imm](const T& x) { return imm / x; });
-      return;
-    case Op::kSin:
-      unary(out, a, [](const T& x) { return sin(x); });
-      return;
-    case Op::kCos:
-      unary(out, a, [](const T& x) { return cos(x); });
-      return;
-    case Op::kSinCos:
-      // Written as the two functions of one operand: the compiler computes them with one
-      // sincos call, as it does for sin(x) and cos(x) in C++ code (glibc's sincos gives
-      // sin's and cos's values bit for bit).
-      sine_cosine(out, a);
-      return;
-    case Op::kTan:
-      unary(out, a, [](const T& x) { return tan(x); });
-      return;
-    case Op::kAsin:
-      unary(out, a, [](const T& x) { return asin(x); });
-      return;
-    case Op::kAcos:
-      unary(out, a, [](const T& x) { return acos(x); });
-      return;
-    case Op::kAtan:
-      unary(out, a, [](const T& x) { return atan(x); });
-      return;
-    case Op::kSinh:
-      unary(out, a, [](const T& x) { return sinh(x); });
-      return;
-    case Op::kCosh:
-      unary(out, a, [](const T& x) { return cosh(x); });
-      return;
-    case Op::kTanh:
-      unary(out, a, [](const T& x) { return tanh(x); });
-      return;
-    case Op::kExp:
-      unary(out, a, [](const T& x) { return exp(x); });
-      return;
-    case Op::kLog:
-      unary(out, a, [](const T& x) { return log(x); });
-      return;
-    case Op::kLog10:
-      unary(out, a, [](const T& x) { return log10(x); });
-      return;
-    case Op::kSqrt:
-      unary(out, a, [](const T& x) { return sqrt(x); });
-      return;
-    case Op::kAbs:
-      unary(out, a, [](const T& x) { return abs(x); });
-      return;
-    case Op::kSign:
-      unary(out, a, [](const T& x) { return T(sign(x)); });
-      return;
-    case Op::kAtan2:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return atan2(x, y); });
-      return;
-    case Op::kHypot:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return hypot(x, y); });
-      return;
-    case Op::kMin:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return min(x, y); });
-      return;
-    case Op::kMax:
-      binary(out, a, r + ins.b, [](const T& x, const T& y) { return max(x, y); });
-      return;
-    case Op::kSelect:
-      *out = select(*a, r[ins.b], r[ins.c]);
-      return;
-    case Op::kMulAdd:
-      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
-        return x * y + z;
-      });
-      return;
-    case Op::kMulSub:
-      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
-        return x * y - z;
-      });
-      return;
-    case Op::kSubMul:
-      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
-        return z - x * y;
-      });
-      return;
-    case Op::kMulMul:
-      ternary(out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) {
-        return x * y * z;
-      });
-      return;
-    case Op::kMulCMul:
-      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm * y; });
-      return;
-    case Op::kMulCAdd:
-      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm + y; });
-      return;
-    case Op::kMulCSub:
-      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm - y; });
-      return;
-    case Op::kSubMulC:
-      binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
-      return;
+  [[maybe_unused]] const T* a = r + ins.a;
+  [[maybe_unused]] const double imm = ins.imm;
+  if constexpr (kOp == Op::kAdd) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x + y; });
+  } else if constexpr (kOp == Op::kSub) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x - y; });
+  } else if constexpr (kOp == Op::kMul) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x * y; });
+  } else if constexpr (kOp == Op::kDiv) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x / y; });
+  } else if constexpr (kOp == Op::kNeg) {
+    unary(out, a, [](const T& x) { return -x; });
+  } else if constexpr (kOp == Op::kSquare) {
+    unary(out, a, [](const T& x) { return x * x; });
+  } else if constexpr (kOp == Op::kPowInt) {
+    unary(out, a, [imm](const T& x) {
+      if constexpr (std::is_same_v<T, double>) {
+        return std::pow(x, imm);
+      } else {
+        return pow(x, static_cast<int>(imm));
+      }
+    });
+  } else if constexpr (kOp == Op::kPow) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return pow(x, y); });
+  } else if constexpr (kOp == Op::kAddC) {
+    unary(out, a, [imm](const T& x) { return x + imm; });
+  } else if constexpr (kOp == Op::kSubC) {
+    unary(out, a, [imm](const T& x) { return x - imm; });
+  } else if constexpr (kOp == Op::kCSub) {
+    unary(out, a, [imm](const T& x) { return imm - x; });
+  } else if constexpr (kOp == Op::kMulC) {
+    unary(out, a, [imm](const T& x) { return x * imm; });
+  } else if constexpr (kOp == Op::kDivC) {
+    unary(out, a, [imm](const T& x) { return x / imm; });
+  } else if constexpr (kOp == Op::kCDiv) {
+    unary(out, a, [imm](const T& x) { return imm / x; });
+  } else if constexpr (kOp == Op::kSin) {
+    unary(out, a, [](const T& x) { return sin(x); });
+  } else if constexpr (kOp == Op::kCos) {
+    unary(out, a, [](const T& x) { return cos(x); });
+  } else if constexpr (kOp == Op::kSinCos) {
+    // Written as the two functions of one operand: the compiler computes them with one
+    // sincos call, as it does for sin(x) and cos(x) in C++ code (glibc's sincos gives
+    // sin's and cos's values bit for bit).
+    sine_cosine(out, a);
+  } else if constexpr (kOp == Op::kTan) {
+    unary(out, a, [](const T& x) { return tan(x); });
+  } else if constexpr (kOp == Op::kAsin) {
+    unary(out, a, [](const T& x) { return asin(x); });
+  } else if constexpr (kOp == Op::kAcos) {
+    unary(out, a, [](const T& x) { return acos(x); });
+  } else if constexpr (kOp == Op::kAtan) {
+    unary(out, a, [](const T& x) { return atan(x); });
+  } else if constexpr (kOp == Op::kSinh) {
+    unary(out, a, [](const T& x) { return sinh(x); });
+  } else if constexpr (kOp == Op::kCosh) {
+    unary(out, a, [](const T& x) { return cosh(x); });
+  } else if constexpr (kOp == Op::kTanh) {
+    unary(out, a, [](const T& x) { return tanh(x); });
+  } else if constexpr (kOp == Op::kExp) {
+    unary(out, a, [](const T& x) { return exp(x); });
+  } else if constexpr (kOp == Op::kLog) {
+    unary(out, a, [](const T& x) { return log(x); });
+  } else if constexpr (kOp == Op::kLog10) {
+    unary(out, a, [](const T& x) { return log10(x); });
+  } else if constexpr (kOp == Op::kSqrt) {
+    unary(out, a, [](const T& x) { return sqrt(x); });
+  } else if constexpr (kOp == Op::kAbs) {
+    unary(out, a, [](const T& x) { return abs(x); });
+  } else if constexpr (kOp == Op::kSign) {
+    unary(out, a, [](const T& x) { return T(sign(x)); });
+  } else if constexpr (kOp == Op::kAtan2) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return atan2(x, y); });
+  } else if constexpr (kOp == Op::kHypot) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return hypot(x, y); });
+  } else if constexpr (kOp == Op::kMin) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return min(x, y); });
+  } else if constexpr (kOp == Op::kMax) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return max(x, y); });
+  } else if constexpr (kOp == Op::kSelect) {
+    *out = select(*a, r[ins.b], r[ins.c]);
+  } else if constexpr (kOp == Op::kMulAdd) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y + z; });
+  } else if constexpr (kOp == Op::kMulSub) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y - z; });
+  } else if constexpr (kOp == Op::kSubMul) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return z - x * y; });
+  } else if constexpr (kOp == Op::kMulMul) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y * z; });
+  } else if constexpr (kOp == Op::kMulCMul) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm * y; });
+  } else if constexpr (kOp == Op::kMulCAdd) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm + y; });
+  } else if constexpr (kOp == Op::kMulCSub) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm - y; });
+  } else if constexpr (kOp == Op::kSubMulC) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
+  } else {
+    static_assert(kOp == Op::kAdd, "an operation without a kernel");
   }
-  *out = T(std::nan(""));
+}
+
+// Every operation, in the order of Op (the dispatch tables below are indexed by it).
+#define TOMP_TAPE_OPERATIONS(X) \
+  X(kAdd)                       \
+  X(kSub)                       \
+  X(kMul)                       \
+  X(kDiv)                       \
+  X(kNeg)                       \
+  X(kSquare)                    \
+  X(kPowInt)                    \
+  X(kPow)                       \
+  X(kAddC)                      \
+  X(kSubC)                      \
+  X(kCSub)                      \
+  X(kMulC)                      \
+  X(kDivC)                      \
+  X(kCDiv)                      \
+  X(kSin)                       \
+  X(kCos)                       \
+  X(kSinCos)                    \
+  X(kTan)                       \
+  X(kAsin)                      \
+  X(kAcos)                      \
+  X(kAtan)                      \
+  X(kSinh)                      \
+  X(kCosh)                      \
+  X(kTanh)                      \
+  X(kExp)                       \
+  X(kLog)                       \
+  X(kLog10)                     \
+  X(kSqrt)                      \
+  X(kAbs)                       \
+  X(kSign)                      \
+  X(kAtan2)                     \
+  X(kHypot)                     \
+  X(kMin)                       \
+  X(kMax)                       \
+  X(kSelect)                    \
+  X(kMulAdd)                    \
+  X(kMulSub)                    \
+  X(kSubMul)                    \
+  X(kMulMul)                    \
+  X(kMulCMul)                   \
+  X(kMulCAdd)                   \
+  X(kMulCSub)                   \
+  X(kSubMulC)
+
+/// Executes one instruction, dispatching on its operation.
+template <class T>
+inline void execute(const Instruction& ins, T* r) {
+  switch (ins.op) {
+#define TOMP_TAPE_CASE(name)   \
+  case Op::name:               \
+    execute<Op::name>(ins, r); \
+    return;
+    TOMP_TAPE_OPERATIONS(TOMP_TAPE_CASE)
+#undef TOMP_TAPE_CASE
+  }
+  r[ins.out] = T(std::nan(""));
+}
+
+/// Executes the instructions [ip, end) on the registers r. With GCC and Clang by direct
+/// threading: every operation's code ends in its own jump to the next one's (labels as
+/// values), instead of one shared switch with its bounds check and loop; that halves the
+/// machine instructions spent on dispatch and gives the branch predictor one jump per
+/// operation to learn the program by.
+template <class T>
+void run(const Instruction* ip, const Instruction* end, T* r) {
+  if (ip == end) return;
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+#define TOMP_TAPE_LABEL(name) &&label_##name,
+  static const void* const kLabels[] = {TOMP_TAPE_OPERATIONS(TOMP_TAPE_LABEL)};
+#undef TOMP_TAPE_LABEL
+  static_assert(std::size(kLabels) == static_cast<std::size_t>(Op::kSubMulC) + 1,
+                "TOMP_TAPE_OPERATIONS lists every operation");
+  goto* kLabels[static_cast<int>(ip->op)];
+#define TOMP_TAPE_HANDLER(name)             \
+  label_##name : execute<Op::name>(*ip, r); \
+  if (++ip == end) return;                  \
+  goto* kLabels[static_cast<int>(ip->op)];
+  TOMP_TAPE_OPERATIONS(TOMP_TAPE_HANDLER)
+#undef TOMP_TAPE_HANDLER
+#pragma GCC diagnostic pop
+#else
+  for (; ip != end; ++ip) execute(*ip, r);
+#endif
 }
 
 /// The calling thread's work registers for scalar type T (see the header comment).
@@ -318,7 +363,7 @@ std::vector<T>& work_registers(std::size_t size) {
 template <class T>
 inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
   T r[5] = {a, b, c, T(), T()};
-  detail::execute<T>(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .imm = imm}, r);
+  detail::execute(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .imm = imm}, r);
   return r[3];
 }
 
@@ -348,9 +393,7 @@ class Tape {
     T* r = detail::work_registers<T>(static_cast<std::size_t>(num_registers_)).data();
     for (const int input : used_inputs_) r[input] = load(input);
     for (const auto& [reg, value] : constants_) r[reg] = T(value);
-    for (const Instruction& ins : code_) {
-      detail::execute<T>(ins, r);
-    }
+    detail::run<T>(code_.data(), code_.data() + code_.size(), r);
     for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
   }
 
