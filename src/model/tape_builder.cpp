@@ -136,6 +136,10 @@ const char* to_string(Op op) {
       return "mulcsub";
     case Op::kSubMulC:
       return "submulc";
+    case Op::kMulMulAdd:
+      return "mulmuladd";
+    case Op::kMulMulSub:
+      return "mulmulsub";
   }
   return "unknown";
 }
@@ -162,6 +166,9 @@ int num_operands(Op op) {
     case Op::kSubMul:
     case Op::kMulMul:
       return 3;
+    case Op::kMulMulAdd:
+    case Op::kMulMulSub:
+      return 4;
     default:
       return 1;
   }
@@ -186,11 +193,14 @@ bool has_immediate(Op op) {
   }
 }
 
-int num_elementary(Op op) { return op == Op::kSinCos || op >= Op::kMulAdd ? 2 : 1; }
+int num_elementary(Op op) {
+  if (op == Op::kMulMulAdd || op == Op::kMulMulSub) return 3;
+  return op == Op::kSinCos || op >= Op::kMulAdd ? 2 : 1;
+}
 
 int Tape::num_operations() const {
   int count = 0;
-  for (const Instruction& ins : code_) count += num_elementary(ins.op);
+  for (const Instruction& ins : code()) count += num_elementary(ins.op);
   return count;
 }
 
@@ -208,13 +218,14 @@ bool Tape::output_is_constant(int i, double* value) const {
 std::string Tape::listing() const {
   std::string text;
   for (const auto& [reg, value] : constants_) text += fmt::format("r{} = {}\n", reg, value);
-  for (const Instruction& ins : code_) {
+  for (const Instruction& ins : code()) {
     text += fmt::format("r{}", ins.out);
     if (ins.op == Op::kSinCos) text += fmt::format(", r{}", ins.out + 1);  // sine, cosine
     text += fmt::format(" = {} r{}", to_string(ins.op), ins.a);
     const int n = num_operands(ins.op);
     if (n >= 2) text += fmt::format(" r{}", ins.b);
     if (n >= 3) text += fmt::format(" r{}", ins.c);
+    if (n >= 4) text += fmt::format(" r{}", ins.d);
     if (has_immediate(ins.op)) text += fmt::format(" {}", ins.imm);
     text += "\n";
   }
@@ -402,9 +413,10 @@ Value TapeBuilder::compile_call(const Expression& expression,
 }
 
 Value TapeBuilder::apply(Op op, Value a, Value b, Value c, double imm) {
-  if (op == Op::kSinCos) {
-    // Two results: formed by finish() from sin and cos, never applied.
-    throw InvalidArgument("TapeBuilder::apply: kSinCos is not an operation of expressions");
+  if (op == Op::kSinCos || num_operands(op) > 3) {
+    // Two results, or four operands: formed by finish(), never applied.
+    throw InvalidArgument(
+        fmt::format("TapeBuilder::apply: {} is formed by finish() only", to_string(op)));
   }
   const int n = num_operands(op);
   const bool all_constant = a.constant && (n < 2 || b.constant) && (n < 3 || c.constant);
@@ -481,7 +493,7 @@ Value TapeBuilder::emit(Op op, Value a, Value b, Value c, double imm) {
     return Value{.constant = false, .id = known->second};
   }
   const int id = Value::kFirstInstruction + static_cast<int>(nodes_.size());
-  nodes_.push_back(NodeData{.op = op, .a = a, .b = b, .c = c, .imm = imm});
+  nodes_.push_back(NodeData{.op = op, .a = a, .b = b, .c = c, .d = {}, .imm = imm});
   known_.emplace(key, id);
   return Value{.constant = false, .id = id};
 }
@@ -558,6 +570,20 @@ void TapeBuilder::fuse(std::vector<char>& live) {
     }
     live[j] = 0;
   }
+  // Second level: a*b ± P with P = c*d a product used only there (uses are unchanged by
+  // the first level: a fused product's operands are now used by its consumer instead).
+  for (std::size_t i = 0; i < count; ++i) {
+    if (live[i] == 0) continue;
+    NodeData& node = nodes_[i];
+    if (node.op != Op::kMulAdd && node.op != Op::kMulSub) continue;
+    const NodeData* p = product(node.c);
+    if (p == nullptr || p->op != Op::kMul) continue;
+    const auto j = static_cast<std::size_t>(node_of(node.c));
+    node.op = node.op == Op::kMulAdd ? Op::kMulMulAdd : Op::kMulMulSub;
+    node.c = p->a;
+    node.d = p->b;
+    live[j] = 0;
+  }
 }
 
 Tape TapeBuilder::finish() {
@@ -582,6 +608,7 @@ Tape TapeBuilder::finish() {
     mark(node.a);
     if (n >= 2) mark(node.b);
     if (n >= 3) mark(node.c);
+    if (n >= 4) mark(node.d);
   }
   fuse(live);
   std::vector<int> used_inputs;
@@ -607,6 +634,7 @@ Tape TapeBuilder::finish() {
     if (node.a.constant) constant_reg(node.a.number);
     if (n >= 2 && node.b.constant) constant_reg(node.b.number);
     if (n >= 3 && node.c.constant) constant_reg(node.c.number);
+    if (n >= 4 && node.d.constant) constant_reg(node.d.number);
   }
   for (const Value& v : outputs_) {
     if (v.constant) constant_reg(v.number);
@@ -642,10 +670,12 @@ Tape TapeBuilder::finish() {
     const auto other = partner[i];
     if (other >= 0 && static_cast<std::size_t>(other) < i) continue;  // fused into `other`
     const int n = num_operands(node.op);
-    Instruction ins{.op = node.op, .out = 0, .a = operand(node.a), .b = 0, .c = 0, .imm = node.imm};
+    Instruction ins{
+        .op = node.op, .out = 0, .a = operand(node.a), .b = 0, .c = 0, .d = 0, .imm = node.imm};
     // Unused operand slots repeat a, a register that is always set.
     ins.b = n >= 2 ? operand(node.b) : ins.a;
     ins.c = n >= 3 ? operand(node.c) : ins.a;
+    ins.d = n >= 4 ? operand(node.d) : ins.a;
     ins.out = next_register;
     if (other >= 0) {
       ins.op = Op::kSinCos;

@@ -264,7 +264,13 @@ TEST(Tape, ProductsFuseIntoTheirOnlyUse) {
   EXPECT_EQ(ops_of("y + x*2"), std::vector<Op>{Op::kMulCAdd});
   EXPECT_EQ(ops_of("2*x - y"), std::vector<Op>{Op::kMulCSub});
   EXPECT_EQ(ops_of("y - 2*x"), std::vector<Op>{Op::kSubMulC});
-  // A chain fuses pairwise: (x*y + z) is one instruction, its product with... stays a mul.
+  // Two products: a*b ± c*d, one instruction of four operands.
+  EXPECT_EQ(ops_of("x*y + z*x"), std::vector<Op>{Op::kMulMulAdd});
+  EXPECT_EQ(ops_of("x*y - z*x"), std::vector<Op>{Op::kMulMulSub});
+  // (z*x is x*z: commutative operands are ordered for common-subexpression elimination.)
+  EXPECT_EQ(compile({"x*y - z*x"}).listing(), "r3 = mulmulsub r0 r1 r0 r2\nout0 = r3\n");
+  EXPECT_EQ(compile({"x*y - z*x"}).num_operations(), 3);
+  // Only products fuse: x*y + z is one instruction, and its product with x a mul.
   EXPECT_EQ(ops_of("(x*y + z)*x"), (std::vector<Op>{Op::kMulAdd, Op::kMul}));
   // A product used twice is computed once and not fused.
   EXPECT_EQ(ops_of("x*y + sin(x*y)"), (std::vector<Op>{Op::kMul, Op::kSin, Op::kAdd}));
@@ -293,6 +299,10 @@ TEST(Tape, FusedInstructionsAreExact) {
   expect_exact("y + x*0.3", [](const auto& x, const auto& y, const auto&) { return y + x * 0.3; });
   expect_exact("0.3*x - y", [](const auto& x, const auto& y, const auto&) { return 0.3 * x - y; });
   expect_exact("y - 0.3*x", [](const auto& x, const auto& y, const auto&) { return y - 0.3 * x; });
+  expect_exact("x*y + z*x",
+               [](const auto& x, const auto& y, const auto& z) { return x * y + z * x; });
+  expect_exact("x*y - z*x",
+               [](const auto& x, const auto& y, const auto& z) { return x * y - z * x; });
   expect_exact("sin(x)*y + cos(x)*z", [](const auto& x, const auto& y, const auto& z) {
     using std::cos, std::sin, tomp::cos, tomp::sin;
     return sin(x) * y + cos(x) * z;
@@ -323,6 +333,8 @@ TEST(Tape, SineAndCosineOfOneArgumentAreOneInstruction) {
   // sincos is no operation of expressions.
   TapeBuilder builder(1);
   EXPECT_THROW(builder.apply(Op::kSinCos, builder.input(0)), tomp::InvalidArgument);
+  EXPECT_THROW(builder.apply(Op::kMulMulAdd, builder.input(0), builder.input(0), builder.input(0)),
+               tomp::InvalidArgument);
 }
 
 TEST(Tape, ConcurrentEvaluationIsSafe) {

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -74,20 +75,22 @@ enum class Op : std::uint8_t {
   // is the next one. Each computes exactly the composition it replaces (same operations,
   // same order, same rounding), so fusing never changes a result; it saves an instruction
   // dispatch and the store and reload of the intermediate.
-  kMulAdd,   ///< (a * b) + c
-  kMulSub,   ///< (a * b) - c
-  kSubMul,   ///< c - (a * b)
-  kMulMul,   ///< (a * b) * c
-  kMulCMul,  ///< (a * imm) * b
-  kMulCAdd,  ///< (a * imm) + b
-  kMulCSub,  ///< (a * imm) - b
-  kSubMulC,  ///< b - (a * imm)
+  kMulAdd,     ///< (a * b) + c
+  kMulSub,     ///< (a * b) - c
+  kSubMul,     ///< c - (a * b)
+  kMulMul,     ///< (a * b) * c
+  kMulCMul,    ///< (a * imm) * b
+  kMulCAdd,    ///< (a * imm) + b
+  kMulCSub,    ///< (a * imm) - b
+  kSubMulC,    ///< b - (a * imm)
+  kMulMulAdd,  ///< (a * b) + (c * d)
+  kMulMulSub,  ///< (a * b) - (c * d)
 };
 
 /// The name of an operation, for listings ("add", "sin", "mulc", ...).
 const char* to_string(Op op);
 
-/// Number of register operands of an operation (1, 2 or 3).
+/// Number of register operands of an operation (1 to 4).
 int num_operands(Op op);
 
 /// True when an operation uses its constant operand `imm`.
@@ -97,7 +100,8 @@ bool has_immediate(Op op);
 /// instructions, 1 for the others.
 int num_elementary(Op op);
 
-/// One instruction: registers[out] = op(registers[a], registers[b], registers[c], imm)
+/// One instruction: registers[out] = op(registers[a], registers[b], registers[c],
+/// registers[d], imm)
 /// (kSinCos also writes registers[out + 1]). Operand slots an operation does not use
 /// repeat a.
 struct Instruction {
@@ -106,6 +110,7 @@ struct Instruction {
   std::int32_t a = 0;
   std::int32_t b = 0;
   std::int32_t c = 0;
+  std::int32_t d = 0;  ///< the fourth operand of kMulMulAdd and kMulMulSub
   double imm = 0.0;
 };
 
@@ -132,6 +137,17 @@ template <class T, class F>
 [[gnu::always_inline]] inline void ternary(
     T* __restrict out, const T* __restrict a, const T* __restrict b, const T* __restrict c, F f) {
   *out = f(*a, *b, *c);
+}
+
+/// out = f(*a, *b, *c, *d), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void quaternary(T* __restrict out,
+                                              const T* __restrict a,
+                                              const T* __restrict b,
+                                              const T* __restrict c,
+                                              const T* __restrict d,
+                                              F f) {
+  *out = f(*a, *b, *c, *d);
 }
 
 /// out[0] = sin(*a), out[1] = cos(*a), in place as unary() (in one function, so that the
@@ -255,6 +271,20 @@ template <Op kOp, class T>
     binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm - y; });
   } else if constexpr (kOp == Op::kSubMulC) {
     binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
+  } else if constexpr (kOp == Op::kMulMulAdd) {
+    quaternary(out,
+               a,
+               r + ins.b,
+               r + ins.c,
+               r + ins.d,
+               [](const T& x, const T& y, const T& z, const T& w) { return x * y + z * w; });
+  } else if constexpr (kOp == Op::kMulMulSub) {
+    quaternary(out,
+               a,
+               r + ins.b,
+               r + ins.c,
+               r + ins.d,
+               [](const T& x, const T& y, const T& z, const T& w) { return x * y - z * w; });
   } else {
     static_assert(kOp == Op::kAdd, "an operation without a kernel");
   }
@@ -304,7 +334,9 @@ template <Op kOp, class T>
   X(kMulCMul)                   \
   X(kMulCAdd)                   \
   X(kMulCSub)                   \
-  X(kSubMulC)
+  X(kSubMulC)                   \
+  X(kMulMulAdd)                 \
+  X(kMulMulSub)
 
 /// Executes one instruction, dispatching on its operation.
 template <class T>
@@ -320,32 +352,37 @@ inline void execute(const Instruction& ins, T* r) {
   r[ins.out] = T(std::nan(""));
 }
 
-/// Executes the instructions [ip, end) on the registers r. With GCC and Clang by direct
-/// threading: every operation's code ends in its own jump to the next one's (labels as
-/// values), instead of one shared switch with its bounds check and loop; that halves the
-/// machine instructions spent on dispatch and gives the branch predictor one jump per
-/// operation to learn the program by.
+/// The operation of the instruction that ends every non-empty code of a Tape (one past
+/// the last Op): the threaded loop stops there without comparing addresses.
+inline constexpr auto kEndOfCode = static_cast<Op>(static_cast<int>(Op::kMulMulSub) + 1);
+
+/// Executes the instructions from ip up to the kEndOfCode one on the registers r. With GCC
+/// and Clang by direct threading: every operation's code ends in its own jump to the next
+/// one's (labels as values), instead of one shared switch with its bounds check and loop
+/// counter; that halves the machine instructions spent on dispatch and gives the branch
+/// predictor one jump per operation to learn the program by.
 template <class T>
-void run(const Instruction* ip, const Instruction* end, T* r) {
-  if (ip == end) return;
+void run(const Instruction* ip, T* r) {
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpedantic"
 #define TOMP_TAPE_LABEL(name) &&label_##name,
-  static const void* const kLabels[] = {TOMP_TAPE_OPERATIONS(TOMP_TAPE_LABEL)};
+  static const void* const kLabels[] = {TOMP_TAPE_OPERATIONS(TOMP_TAPE_LABEL) && label_end};
 #undef TOMP_TAPE_LABEL
-  static_assert(std::size(kLabels) == static_cast<std::size_t>(Op::kSubMulC) + 1,
+  static_assert(std::size(kLabels) == static_cast<std::size_t>(kEndOfCode) + 1,
                 "TOMP_TAPE_OPERATIONS lists every operation");
   goto* kLabels[static_cast<int>(ip->op)];
 #define TOMP_TAPE_HANDLER(name)             \
   label_##name : execute<Op::name>(*ip, r); \
-  if (++ip == end) return;                  \
+  ++ip;                                     \
   goto* kLabels[static_cast<int>(ip->op)];
   TOMP_TAPE_OPERATIONS(TOMP_TAPE_HANDLER)
 #undef TOMP_TAPE_HANDLER
+label_end:
+  return;
 #pragma GCC diagnostic pop
 #else
-  for (; ip != end; ++ip) execute(*ip, r);
+  for (; ip->op != kEndOfCode; ++ip) execute(*ip, r);
 #endif
 }
 
@@ -363,7 +400,7 @@ std::vector<T>& work_registers(std::size_t size) {
 template <class T>
 inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
   T r[5] = {a, b, c, T(), T()};
-  detail::execute(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .imm = imm}, r);
+  detail::execute(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .d = 0, .imm = imm}, r);
   return r[3];
 }
 
@@ -382,7 +419,9 @@ class Tape {
         constants_(std::move(constants)),
         code_(std::move(code)),
         outputs_(std::move(outputs)),
-        num_registers_(num_registers) {}
+        num_registers_(num_registers) {
+    if (!code_.empty()) code_.push_back(Instruction{.op = detail::kEndOfCode});
+  }
 
   /// Evaluates the program: `load(i)` returns input i (convertible to T) and is called once
   /// for every input the program uses; writes num_outputs() values to out. The inputs are
@@ -393,7 +432,7 @@ class Tape {
     T* r = detail::work_registers<T>(static_cast<std::size_t>(num_registers_)).data();
     for (const int input : used_inputs_) r[input] = load(input);
     for (const auto& [reg, value] : constants_) r[reg] = T(value);
-    detail::run<T>(code_.data(), code_.data() + code_.size(), r);
+    if (!code_.empty()) detail::run<T>(code_.data(), r);
     for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
   }
 
@@ -402,7 +441,7 @@ class Tape {
   /// Number of outputs.
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
   /// Number of instructions.
-  int num_instructions() const { return static_cast<int>(code_.size()); }
+  int num_instructions() const { return static_cast<int>(code().size()); }
   /// Number of elementary operations the instructions compute (a fused instruction or a
   /// kSinCos counts 2): the measure of common-subexpression elimination and folding,
   /// independent of fusion.
@@ -414,7 +453,9 @@ class Tape {
   /// The inputs the program reads, ascending.
   const std::vector<int>& used_inputs() const { return used_inputs_; }
   /// The instructions, in execution order.
-  const std::vector<Instruction>& code() const { return code_; }
+  std::span<const Instruction> code() const {
+    return {code_.data(), code_.empty() ? 0 : code_.size() - 1};
+  }
   /// The registers holding the outputs.
   const std::vector<int>& outputs() const { return outputs_; }
   /// True when output i is a constant; its value in *value.
@@ -426,7 +467,7 @@ class Tape {
   int num_inputs_ = 0;
   std::vector<int> used_inputs_;
   std::vector<std::pair<int, double>> constants_;
-  std::vector<Instruction> code_;
+  std::vector<Instruction> code_;  // the instructions, then one kEndOfCode if non-empty
   std::vector<int> outputs_;
   int num_registers_ = 0;
 };

@@ -132,7 +132,7 @@ class TapeBuilder {
   /// A constant.
   static Value constant(double number) { return Value{.constant = true, .number = number}; }
   /// The value of op(a, b, c; imm), folded, simplified or shared where possible. Not for
-  /// kSinCos (InvalidArgument): finish() forms it from a sin and a cos of one operand.
+  /// kSinCos, kMulMulAdd, kMulMulSub (InvalidArgument): finish() forms them.
   Value apply(Op op, Value a, Value b = {}, Value c = {}, double imm = 0.0);
 
   /// The ParseError for `what` at `column` of `expression`; when the error arises inside a
@@ -149,7 +149,7 @@ class TapeBuilder {
  private:
   struct NodeData {
     Op op = Op::kAdd;
-    Value a, b, c;
+    Value a, b, c, d;  // d: kMulMulAdd and kMulMulSub only (formed by fuse())
     double imm = 0.0;
   };
   using Key =
