@@ -13,6 +13,22 @@
 
 namespace tomp::loader::detail {
 
+/// The inputs (t, z, u, π) of a point tape, in that order: the loader of Tape::evaluate.
+template <class T>
+auto point_inputs(const T& t,
+                  const ocp::Vector<T>& z,
+                  const ocp::Vector<T>& u,
+                  const ocp::Vector<T>& p,
+                  int num_states,
+                  int num_controls) {
+  return [&t, &z, &u, &p, nz = num_states, nu = num_controls](int i) -> const T& {
+    if (i == 0) return t;
+    if (i <= nz) return z[i - 1];
+    if (i <= nz + nu) return u[i - 1 - nz];
+    return p[i - 1 - nz - nu];
+  };
+}
+
 /// z' = φ(t, z, u, π) from a tape with inputs (t, z, u, π) and one output per state.
 struct DynamicsTape {
   std::shared_ptr<const model::Tape> tape;
@@ -25,16 +41,7 @@ struct DynamicsTape {
                   const ocp::Vector<T>& u,
                   const ocp::Vector<T>& p,
                   ocp::Vector<T>& dz) const {
-    const int nz = num_states;
-    const int nu = num_controls;
-    tape->evaluate<T>(
-        [&](int i) -> const T& {
-          if (i == 0) return t;
-          if (i <= nz) return z[i - 1];
-          if (i <= nz + nu) return u[i - 1 - nz];
-          return p[i - 1 - nz - nu];
-        },
-        dz.data());
+    tape->evaluate<T>(point_inputs(t, z, u, p, num_states, num_controls), dz.data());
   }
 };
 
@@ -49,17 +56,8 @@ struct PointTape {
                const ocp::Vector<T>& z,
                const ocp::Vector<T>& u,
                const ocp::Vector<T>& p) const {
-    const int nz = num_states;
-    const int nu = num_controls;
     T result;
-    tape->evaluate<T>(
-        [&](int i) -> const T& {
-          if (i == 0) return t;
-          if (i <= nz) return z[i - 1];
-          if (i <= nz + nu) return u[i - 1 - nz];
-          return p[i - 1 - nz - nu];
-        },
-        &result);
+    tape->evaluate<T>(point_inputs(t, z, u, p, num_states, num_controls), &result);
     return result;
   }
 };
