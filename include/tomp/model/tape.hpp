@@ -20,7 +20,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -49,6 +52,7 @@ enum class Op : std::uint8_t {
   kCDiv,    ///< imm / a
   kSin,
   kCos,
+  kSinCos,  ///< out = sin(a), out + 1 = cos(a): two registers (one sincos call)
   kTan,
   kAsin,
   kAcos,
@@ -67,111 +71,320 @@ enum class Op : std::uint8_t {
   kMin,     ///< min(a, b)
   kMax,     ///< max(a, b)
   kSelect,  ///< if(a, b, c): b where a > 0, else c
+  // Fused instructions, formed by TapeBuilder::finish() from an operation whose only use
+  // is the next one. Each computes exactly the composition it replaces (same operations,
+  // same order, same rounding), so fusing never changes a result; it saves an instruction
+  // dispatch and the store and reload of the intermediate.
+  kMulAdd,     ///< (a * b) + c
+  kMulSub,     ///< (a * b) - c
+  kSubMul,     ///< c - (a * b)
+  kMulMul,     ///< (a * b) * c
+  kMulCMul,    ///< (a * imm) * b
+  kMulCAdd,    ///< (a * imm) + b
+  kMulCSub,    ///< (a * imm) - b
+  kSubMulC,    ///< b - (a * imm)
+  kMulMulAdd,  ///< (a * b) + (c * d)
+  kMulMulSub,  ///< (a * b) - (c * d)
 };
 
 /// The name of an operation, for listings ("add", "sin", "mulc", ...).
 const char* to_string(Op op);
 
-/// Number of register operands of an operation (1, 2 or 3).
+/// Number of register operands of an operation (1 to 4).
 int num_operands(Op op);
 
-/// One instruction: registers[out] = op(registers[a], registers[b], registers[c], imm).
-/// Operand slots an operation does not use repeat a.
+/// True when an operation uses its constant operand `imm`.
+bool has_immediate(Op op);
+
+/// Number of elementary operations an instruction computes: 2 for kSinCos and the fused
+/// instructions, 1 for the others.
+int num_elementary(Op op);
+
+/// One instruction: registers[out] = op(registers[a], registers[b], registers[c],
+/// registers[d], imm)
+/// (kSinCos also writes registers[out + 1]). Operand slots an operation does not use
+/// repeat a.
 struct Instruction {
   Op op = Op::kAdd;
   std::int32_t out = 0;
   std::int32_t a = 0;
   std::int32_t b = 0;
   std::int32_t c = 0;
+  std::int32_t d = 0;  ///< the fourth operand of kMulMulAdd and kMulMulSub
   double imm = 0.0;
 };
 
-/// Applies one operation to scalars of type T. The single definition used by evaluation
-/// and by constant folding, so that a folded constant is exactly what the tape computes.
+namespace detail {
+
+/// out = f(*a): the result written in place. `out` never overlaps an operand (the tape is
+/// single assignment), which __restrict tells the compiler, so that a dual number is
+/// computed straight into its register instead of into a temporary that is then copied
+/// (a third of the time per instruction on Dual<16>).
+template <class T, class F>
+[[gnu::always_inline]] inline void unary(T* __restrict out, const T* __restrict a, F f) {
+  *out = f(*a);
+}
+/// out = f(*a, *b), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void binary(T* __restrict out,
+                                          const T* __restrict a,
+                                          const T* __restrict b,
+                                          F f) {
+  *out = f(*a, *b);
+}
+/// out = f(*a, *b, *c), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void ternary(
+    T* __restrict out, const T* __restrict a, const T* __restrict b, const T* __restrict c, F f) {
+  *out = f(*a, *b, *c);
+}
+
+/// out = f(*a, *b, *c, *d), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void quaternary(T* __restrict out,
+                                              const T* __restrict a,
+                                              const T* __restrict b,
+                                              const T* __restrict c,
+                                              const T* __restrict d,
+                                              F f) {
+  *out = f(*a, *b, *c, *d);
+}
+
+/// out[0] = sin(*a), out[1] = cos(*a), in place as unary() (in one function, so that the
+/// compiler sees the two calls of one argument).
 template <class T>
-inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
+[[gnu::always_inline]] inline void sine_cosine(T* __restrict out, const T* __restrict a) {
+  using std::cos, std::sin;
+  out[0] = sin(*a);
+  out[1] = cos(*a);
+}
+
+/// Executes instruction `ins` (operation kOp) on the registers r of scalar type T. The
+/// single definition of every operation, used by evaluation and by constant folding, so
+/// that a folded constant is exactly what the tape computes. Each operation reads only
+/// the operands it uses.
+template <Op kOp, class T>
+[[gnu::always_inline]] inline void execute(const Instruction& ins, T* r) {
   using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
       std::hypot, std::log, std::log10, std::pow, std::sin, std::sinh, std::sqrt, std::tan,
       std::tanh;
   using tomp::max, tomp::min, tomp::select, tomp::sign;
-  switch (op) {
-    case Op::kAdd:
-      return a + b;
-    case Op::kSub:
-      return a - b;
-    case Op::kMul:
-      return a * b;
-    case Op::kDiv:
-      return a / b;
-    case Op::kNeg:
-      return -a;
-    case Op::kSquare:
-      return a * a;
-    case Op::kPowInt:
+  T* out = r + ins.out;
+  [[maybe_unused]] const T* a = r + ins.a;
+  [[maybe_unused]] const double imm = ins.imm;
+  if constexpr (kOp == Op::kAdd) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x + y; });
+  } else if constexpr (kOp == Op::kSub) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x - y; });
+  } else if constexpr (kOp == Op::kMul) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x * y; });
+  } else if constexpr (kOp == Op::kDiv) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return x / y; });
+  } else if constexpr (kOp == Op::kNeg) {
+    unary(out, a, [](const T& x) { return -x; });
+  } else if constexpr (kOp == Op::kSquare) {
+    unary(out, a, [](const T& x) { return x * x; });
+  } else if constexpr (kOp == Op::kPowInt) {
+    unary(out, a, [imm](const T& x) {
       if constexpr (std::is_same_v<T, double>) {
-        return std::pow(a, imm);
+        return std::pow(x, imm);
       } else {
-        return pow(a, static_cast<int>(imm));
+        return pow(x, static_cast<int>(imm));
       }
-    case Op::kPow:
-      return pow(a, b);
-    case Op::kAddC:
-      return a + imm;
-    case Op::kSubC:
-      return a - imm;
-    case Op::kCSub:
-      return imm - a;
-    case Op::kMulC:
-      return a * imm;
-    case Op::kDivC:
-      return a / imm;
-    case Op::kCDiv:
-      return imm / a;
-    case Op::kSin:
-      return sin(a);
-    case Op::kCos:
-      return cos(a);
-    case Op::kTan:
-      return tan(a);
-    case Op::kAsin:
-      return asin(a);
-    case Op::kAcos:
-      return acos(a);
-    case Op::kAtan:
-      return atan(a);
-    case Op::kSinh:
-      return sinh(a);
-    case Op::kCosh:
-      return cosh(a);
-    case Op::kTanh:
-      return tanh(a);
-    case Op::kExp:
-      return exp(a);
-    case Op::kLog:
-      return log(a);
-    case Op::kLog10:
-      return log10(a);
-    case Op::kSqrt:
-      return sqrt(a);
-    case Op::kAbs:
-      return abs(a);
-    case Op::kSign:
-      return T(sign(a));
-    case Op::kAtan2:
-      return atan2(a, b);
-    case Op::kHypot:
-      return hypot(a, b);
-    case Op::kMin:
-      return min(a, b);
-    case Op::kMax:
-      return max(a, b);
-    case Op::kSelect:
-      return select(a, b, c);
+    });
+  } else if constexpr (kOp == Op::kPow) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return pow(x, y); });
+  } else if constexpr (kOp == Op::kAddC) {
+    unary(out, a, [imm](const T& x) { return x + imm; });
+  } else if constexpr (kOp == Op::kSubC) {
+    unary(out, a, [imm](const T& x) { return x - imm; });
+  } else if constexpr (kOp == Op::kCSub) {
+    unary(out, a, [imm](const T& x) { return imm - x; });
+  } else if constexpr (kOp == Op::kMulC) {
+    unary(out, a, [imm](const T& x) { return x * imm; });
+  } else if constexpr (kOp == Op::kDivC) {
+    unary(out, a, [imm](const T& x) { return x / imm; });
+  } else if constexpr (kOp == Op::kCDiv) {
+    unary(out, a, [imm](const T& x) { return imm / x; });
+  } else if constexpr (kOp == Op::kSin) {
+    unary(out, a, [](const T& x) { return sin(x); });
+  } else if constexpr (kOp == Op::kCos) {
+    unary(out, a, [](const T& x) { return cos(x); });
+  } else if constexpr (kOp == Op::kSinCos) {
+    // Written as the two functions of one operand: the compiler computes them with one
+    // sincos call, as it does for sin(x) and cos(x) in C++ code (glibc's sincos gives
+    // sin's and cos's values bit for bit).
+    sine_cosine(out, a);
+  } else if constexpr (kOp == Op::kTan) {
+    unary(out, a, [](const T& x) { return tan(x); });
+  } else if constexpr (kOp == Op::kAsin) {
+    unary(out, a, [](const T& x) { return asin(x); });
+  } else if constexpr (kOp == Op::kAcos) {
+    unary(out, a, [](const T& x) { return acos(x); });
+  } else if constexpr (kOp == Op::kAtan) {
+    unary(out, a, [](const T& x) { return atan(x); });
+  } else if constexpr (kOp == Op::kSinh) {
+    unary(out, a, [](const T& x) { return sinh(x); });
+  } else if constexpr (kOp == Op::kCosh) {
+    unary(out, a, [](const T& x) { return cosh(x); });
+  } else if constexpr (kOp == Op::kTanh) {
+    unary(out, a, [](const T& x) { return tanh(x); });
+  } else if constexpr (kOp == Op::kExp) {
+    unary(out, a, [](const T& x) { return exp(x); });
+  } else if constexpr (kOp == Op::kLog) {
+    unary(out, a, [](const T& x) { return log(x); });
+  } else if constexpr (kOp == Op::kLog10) {
+    unary(out, a, [](const T& x) { return log10(x); });
+  } else if constexpr (kOp == Op::kSqrt) {
+    unary(out, a, [](const T& x) { return sqrt(x); });
+  } else if constexpr (kOp == Op::kAbs) {
+    unary(out, a, [](const T& x) { return abs(x); });
+  } else if constexpr (kOp == Op::kSign) {
+    unary(out, a, [](const T& x) { return T(sign(x)); });
+  } else if constexpr (kOp == Op::kAtan2) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return atan2(x, y); });
+  } else if constexpr (kOp == Op::kHypot) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return hypot(x, y); });
+  } else if constexpr (kOp == Op::kMin) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return min(x, y); });
+  } else if constexpr (kOp == Op::kMax) {
+    binary(out, a, r + ins.b, [](const T& x, const T& y) { return max(x, y); });
+  } else if constexpr (kOp == Op::kSelect) {
+    *out = select(*a, r[ins.b], r[ins.c]);
+  } else if constexpr (kOp == Op::kMulAdd) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y + z; });
+  } else if constexpr (kOp == Op::kMulSub) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y - z; });
+  } else if constexpr (kOp == Op::kSubMul) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return z - x * y; });
+  } else if constexpr (kOp == Op::kMulMul) {
+    ternary(
+        out, a, r + ins.b, r + ins.c, [](const T& x, const T& y, const T& z) { return x * y * z; });
+  } else if constexpr (kOp == Op::kMulCMul) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm * y; });
+  } else if constexpr (kOp == Op::kMulCAdd) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm + y; });
+  } else if constexpr (kOp == Op::kMulCSub) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return x * imm - y; });
+  } else if constexpr (kOp == Op::kSubMulC) {
+    binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
+  } else if constexpr (kOp == Op::kMulMulAdd) {
+    quaternary(out,
+               a,
+               r + ins.b,
+               r + ins.c,
+               r + ins.d,
+               [](const T& x, const T& y, const T& z, const T& w) { return x * y + z * w; });
+  } else if constexpr (kOp == Op::kMulMulSub) {
+    quaternary(out,
+               a,
+               r + ins.b,
+               r + ins.c,
+               r + ins.d,
+               [](const T& x, const T& y, const T& z, const T& w) { return x * y - z * w; });
+  } else {
+    static_assert(kOp == Op::kAdd, "an operation without a kernel");
   }
-  return T(std::nan(""));
 }
 
-namespace detail {
+// Every operation, in the order of Op (the dispatch tables below are indexed by it).
+#define TOMP_TAPE_OPERATIONS(X) \
+  X(kAdd)                       \
+  X(kSub)                       \
+  X(kMul)                       \
+  X(kDiv)                       \
+  X(kNeg)                       \
+  X(kSquare)                    \
+  X(kPowInt)                    \
+  X(kPow)                       \
+  X(kAddC)                      \
+  X(kSubC)                      \
+  X(kCSub)                      \
+  X(kMulC)                      \
+  X(kDivC)                      \
+  X(kCDiv)                      \
+  X(kSin)                       \
+  X(kCos)                       \
+  X(kSinCos)                    \
+  X(kTan)                       \
+  X(kAsin)                      \
+  X(kAcos)                      \
+  X(kAtan)                      \
+  X(kSinh)                      \
+  X(kCosh)                      \
+  X(kTanh)                      \
+  X(kExp)                       \
+  X(kLog)                       \
+  X(kLog10)                     \
+  X(kSqrt)                      \
+  X(kAbs)                       \
+  X(kSign)                      \
+  X(kAtan2)                     \
+  X(kHypot)                     \
+  X(kMin)                       \
+  X(kMax)                       \
+  X(kSelect)                    \
+  X(kMulAdd)                    \
+  X(kMulSub)                    \
+  X(kSubMul)                    \
+  X(kMulMul)                    \
+  X(kMulCMul)                   \
+  X(kMulCAdd)                   \
+  X(kMulCSub)                   \
+  X(kSubMulC)                   \
+  X(kMulMulAdd)                 \
+  X(kMulMulSub)
+
+/// Executes one instruction, dispatching on its operation.
+template <class T>
+inline void execute(const Instruction& ins, T* r) {
+  switch (ins.op) {
+#define TOMP_TAPE_CASE(name)   \
+  case Op::name:               \
+    execute<Op::name>(ins, r); \
+    return;
+    TOMP_TAPE_OPERATIONS(TOMP_TAPE_CASE)
+#undef TOMP_TAPE_CASE
+  }
+  r[ins.out] = T(std::nan(""));
+}
+
+/// The operation of the instruction that ends every non-empty code of a Tape (one past
+/// the last Op): the threaded loop stops there without comparing addresses.
+inline constexpr auto kEndOfCode = static_cast<Op>(static_cast<int>(Op::kMulMulSub) + 1);
+
+/// Executes the instructions from ip up to the kEndOfCode one on the registers r. With GCC
+/// and Clang by direct threading: every operation's code ends in its own jump to the next
+/// one's (labels as values), instead of one shared switch with its bounds check and loop
+/// counter; that halves the machine instructions spent on dispatch and gives the branch
+/// predictor one jump per operation to learn the program by.
+template <class T>
+void run(const Instruction* ip, T* r) {
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+#define TOMP_TAPE_LABEL(name) &&label_##name,
+  static const void* const kLabels[] = {TOMP_TAPE_OPERATIONS(TOMP_TAPE_LABEL) && label_end};
+#undef TOMP_TAPE_LABEL
+  static_assert(std::size(kLabels) == static_cast<std::size_t>(kEndOfCode) + 1,
+                "TOMP_TAPE_OPERATIONS lists every operation");
+  goto* kLabels[static_cast<int>(ip->op)];
+#define TOMP_TAPE_HANDLER(name)             \
+  label_##name : execute<Op::name>(*ip, r); \
+  ++ip;                                     \
+  goto* kLabels[static_cast<int>(ip->op)];
+  TOMP_TAPE_OPERATIONS(TOMP_TAPE_HANDLER)
+#undef TOMP_TAPE_HANDLER
+label_end:
+  return;
+#pragma GCC diagnostic pop
+#else
+  for (; ip->op != kEndOfCode; ++ip) execute(*ip, r);
+#endif
+}
 
 /// The calling thread's work registers for scalar type T (see the header comment).
 template <class T>
@@ -181,15 +394,15 @@ std::vector<T>& work_registers(std::size_t size) {
   return registers;
 }
 
-/// The calling thread's register addresses for scalar type T.
-template <class T>
-std::vector<const T*>& work_pointers(std::size_t size) {
-  thread_local std::vector<const T*> pointers;
-  if (pointers.size() < size) pointers.resize(size);
-  return pointers;
-}
-
 }  // namespace detail
+
+/// Applies one operation to scalars of type T (detail::execute; kSinCos gives the sine).
+template <class T>
+inline T apply(Op op, const T& a, const T& b, const T& c, double imm) {
+  T r[5] = {a, b, c, T(), T()};
+  detail::execute(Instruction{.op = op, .out = 3, .a = 0, .b = 1, .c = 2, .d = 0, .imm = imm}, r);
+  return r[3];
+}
 
 /// A compiled program; see the header comment. Build one with TapeBuilder.
 class Tape {
@@ -206,38 +419,21 @@ class Tape {
         constants_(std::move(constants)),
         code_(std::move(code)),
         outputs_(std::move(outputs)),
-        num_registers_(num_registers) {}
+        num_registers_(num_registers) {
+    if (!code_.empty()) code_.push_back(Instruction{.op = detail::kEndOfCode});
+  }
 
-  /// Evaluates the program: `load(i)` returns input i (convertible to T; a reference to a T
-  /// is read in place, without a copy) and is called once for every input the program uses;
-  /// writes num_outputs() values to out.
+  /// Evaluates the program: `load(i)` returns input i (convertible to T) and is called once
+  /// for every input the program uses; writes num_outputs() values to out. The inputs are
+  /// copied into the registers: a few copies per call are cheaper than reaching every
+  /// operand through a table of addresses.
   template <class T, class Load>
   void evaluate(Load&& load, T* out) const {
-    const auto size = static_cast<std::size_t>(num_registers_);
-    T* r = detail::work_registers<T>(size).data();
-    if constexpr (std::is_arithmetic_v<T> || !std::is_lvalue_reference_v<decltype(load(0))>) {
-      // Plain numbers are cheaper to copy into the registers than to reach through pointers.
-      for (const int input : used_inputs_) r[input] = load(input);
-      for (const auto& [reg, value] : constants_) r[reg] = T(value);
-      for (const Instruction& ins : code_) {
-        r[ins.out] = apply<T>(ins.op, r[ins.a], r[ins.b], r[ins.c], ins.imm);
-      }
-      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
-    } else {
-      // Dual numbers (17 or more doubles each) are read where they are: p[i] is the address
-      // of register i, the caller's variable for an input.
-      const T** p = detail::work_pointers<T>(size).data();
-      for (const int input : used_inputs_) p[input] = &load(input);
-      for (const auto& [reg, value] : constants_) {
-        r[reg] = T(value);
-        p[reg] = r + reg;
-      }
-      for (const Instruction& ins : code_) {
-        r[ins.out] = apply<T>(ins.op, *p[ins.a], *p[ins.b], *p[ins.c], ins.imm);
-        p[ins.out] = r + ins.out;
-      }
-      for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = *p[outputs_[i]];
-    }
+    T* r = detail::work_registers<T>(static_cast<std::size_t>(num_registers_)).data();
+    for (const int input : used_inputs_) r[input] = load(input);
+    for (const auto& [reg, value] : constants_) r[reg] = T(value);
+    if (!code_.empty()) detail::run<T>(code_.data(), r);
+    for (std::size_t i = 0; i < outputs_.size(); ++i) out[i] = r[outputs_[i]];
   }
 
   /// Number of inputs (the input registers).
@@ -245,7 +441,11 @@ class Tape {
   /// Number of outputs.
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
   /// Number of instructions.
-  int num_instructions() const { return static_cast<int>(code_.size()); }
+  int num_instructions() const { return static_cast<int>(code().size()); }
+  /// Number of elementary operations the instructions compute (a fused instruction or a
+  /// kSinCos counts 2): the measure of common-subexpression elimination and folding,
+  /// independent of fusion.
+  int num_operations() const;
   /// Number of constant registers.
   int num_constants() const { return static_cast<int>(constants_.size()); }
   /// Number of registers (inputs, constants, instruction results).
@@ -253,7 +453,9 @@ class Tape {
   /// The inputs the program reads, ascending.
   const std::vector<int>& used_inputs() const { return used_inputs_; }
   /// The instructions, in execution order.
-  const std::vector<Instruction>& code() const { return code_; }
+  std::span<const Instruction> code() const {
+    return {code_.data(), code_.empty() ? 0 : code_.size() - 1};
+  }
   /// The registers holding the outputs.
   const std::vector<int>& outputs() const { return outputs_; }
   /// True when output i is a constant; its value in *value.
@@ -265,7 +467,7 @@ class Tape {
   int num_inputs_ = 0;
   std::vector<int> used_inputs_;
   std::vector<std::pair<int, double>> constants_;
-  std::vector<Instruction> code_;
+  std::vector<Instruction> code_;  // the instructions, then one kEndOfCode if non-empty
   std::vector<int> outputs_;
   int num_registers_ = 0;
 };
