@@ -9,6 +9,7 @@ option(TOMP_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(TOMP_BUILD_APPS "Build the tomp command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(TOMP_WERROR "Treat warnings in tomp's own code as errors" OFF)
 option(TOMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TOMP_WITH_IPOPT "Build the IPOPT backend of the NLP interface (IPOPT found by pkg-config)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(tompWarnings)
@@ -18,6 +19,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)  # problem files (src/loader)
 find_package(nlohmann_json 3 REQUIRED)  # JSON result files (src/io), header-only
+if(TOMP_WITH_IPOPT)
+  # The IPOPT backend (src/nlp/ipopt.cpp); Debian: coinor-libipopt-dev. IPOPT ships a .pc file
+  # only. The prefix is tomp's own, so that a consumer's PkgConfig::IPOPT cannot collide.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(tomp_ipopt REQUIRED IMPORTED_TARGET ipopt)
+endif()
 
 configure_file(cmake/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/tomp/version.hpp" @ONLY)
 
@@ -41,6 +48,13 @@ target_compile_options(tomp PRIVATE $<TARGET_PROPERTY:tomp_warnings,INTERFACE_CO
 target_include_directories(tomp SYSTEM PRIVATE
   $<TARGET_PROPERTY:nlohmann_json::nlohmann_json,INTERFACE_INCLUDE_DIRECTORIES>)
 set_target_properties(tomp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# IPOPT stays private: no public header includes it; only is_available() tells users.
+if(TOMP_WITH_IPOPT)
+  target_link_libraries(tomp PRIVATE PkgConfig::tomp_ipopt)
+  target_compile_definitions(tomp PRIVATE TOMP_HAVE_IPOPT=1)
+else()
+  target_compile_definitions(tomp PRIVATE TOMP_HAVE_IPOPT=0)
+endif()
 
 if(TOMP_BUILD_TESTS)
   enable_testing()
@@ -84,14 +98,18 @@ export(EXPORT tompTargets NAMESPACE tomp:: FILE "${CMAKE_CURRENT_BINARY_DIR}/tom
 
 # pkg-config: tomp.pc, relocatable (the prefix is found from the .pc file's own place, so
 # `cmake --install --prefix DIR` works for any DIR). A static libtomp needs fmt and toml++ at
-# link time, so they are plain requirements then; a shared one hides them (Requires.private).
+# link time (and IPOPT when built with it), so they are plain requirements then; a shared one hides them (Requires.private).
 file(RELATIVE_PATH TOMP_PC_PREFIX_FROM_PCFILEDIR "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 string(REGEX REPLACE "/$" "" TOMP_PC_PREFIX_FROM_PCFILEDIR "${TOMP_PC_PREFIX_FROM_PCFILEDIR}")
+set(TOMP_PC_PRIVATE_DEPENDENCIES "fmt, tomlplusplus")
+if(TOMP_WITH_IPOPT)
+  string(APPEND TOMP_PC_PRIVATE_DEPENDENCIES ", ipopt")
+endif()
 if(BUILD_SHARED_LIBS)
   set(TOMP_PC_REQUIRES "eigen3 >= 3.4")
-  set(TOMP_PC_REQUIRES_PRIVATE "fmt tomlplusplus")
+  set(TOMP_PC_REQUIRES_PRIVATE "${TOMP_PC_PRIVATE_DEPENDENCIES}")
 else()
-  set(TOMP_PC_REQUIRES "eigen3 >= 3.4, fmt, tomlplusplus")
+  set(TOMP_PC_REQUIRES "eigen3 >= 3.4, ${TOMP_PC_PRIVATE_DEPENDENCIES}")
   set(TOMP_PC_REQUIRES_PRIVATE "")
 endif()
 configure_file(cmake/tomp.pc.in "${CMAKE_CURRENT_BINARY_DIR}/tomp.pc" @ONLY)

@@ -41,7 +41,7 @@ Row run_tomp(const HsProblem& p) {
     p.gradients(x, g, a);
     return true;
   };
-  const auto s = tomp::nlp::minimize(q, p.x0, {});
+  const auto s = tomp::nlp::minimize(q, p.x0, tomp::nlp::SlsqpOptions{});
   Row row;
   row.status = std::string(tomp::nlp::to_string(s.status));
   row.f = s.objective;

@@ -17,6 +17,7 @@ packages=(
   gnuplot-nox            # tomp solve --plot
   libnlopt-dev           # bench/ only: peer SLSQP
   libboost-dev           # bench/ only: peer integrators (Boost.Odeint)
+  coinor-libipopt-dev    # the IPOPT NLP backend (cmake -DTOMP_WITH_IPOPT=OFF builds without)
 )
 
 missing=()

@@ -52,9 +52,11 @@ NlpFile load_nlp(Source& source, const toml::table& root) {
   NlpFile file;
   file.options.max_iterations = 200;
   bool exact = true;
-  read_options(source,
-               table_at(source, root, "options", "options"),
-               OptionTargets{.nlp = &file.options, .nlp_exact_gradients = &exact});
+  read_options(
+      source,
+      table_at(source, root, "options", "options"),
+      OptionTargets{
+          .nlp = &file.options, .nlp_exact_gradients = &exact, .nlp_solver = &file.solver});
 
   const int n = names.num_variables;
   Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());

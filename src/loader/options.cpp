@@ -273,15 +273,26 @@ const std::vector<Entry>& entries() {
     add("nlp_solver",
         Type::kString,
         "\"slsqp\"",
-        "\"slsqp\" (\"ipopt\" is not available yet)",
+        "\"slsqp\" (ours, dense) or \"ipopt\" (interior point, sparse; NLP files only so far)",
         true,
         true,
-        [](const OptionValue& v, detail::OptionTargets&) {
-          if (v.text == "slsqp") return std::string();
-          if (v.text == "ipopt") {
-            return std::string(R"("ipopt" is not available yet (only "slsqp"))");
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          nlp::NlpSolver solver{};
+          try {
+            solver = nlp::parse_nlp_solver(v.text);
+          } catch (const InvalidArgument&) {
+            return fmt::format(R"(unknown NLP solver "{}" (expected "slsqp" or "ipopt"))", v.text);
           }
-          return fmt::format(R"(unknown NLP solver "{}" (expected "slsqp" or "ipopt"))", v.text);
+          if (!nlp::is_available(solver)) {
+            return fmt::format(R"("{}" is not available in this build of tomp)", v.text);
+          }
+          if (o.nlp_solver == nullptr) {
+            // Optimal-control files: the OCP solve runs SLSQP only so far.
+            if (solver == nlp::NlpSolver::kSlsqp) return std::string();
+            return fmt::format(R"("{}" is not available yet (only "slsqp"))", v.text);
+          }
+          *o.nlp_solver = solver;
+          return std::string();
         });
     add("rk4_step",
         Type::kNumber,

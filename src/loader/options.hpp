@@ -7,6 +7,7 @@
 
 #include "toml_access.hpp"
 #include "tomp/nlp/slsqp_options.hpp"
+#include "tomp/nlp/solver.hpp"
 #include "tomp/ocp/options.hpp"
 
 namespace tomp::loader::detail {
@@ -16,6 +17,7 @@ struct OptionTargets {
   ocp::SolveOptions* ocp = nullptr;
   nlp::SlsqpOptions* nlp = nullptr;
   bool* nlp_exact_gradients = nullptr;
+  nlp::NlpSolver* nlp_solver = nullptr;  ///< NLP files: the backend
 };
 void read_options(Source& source, const toml::table* options, OptionTargets targets);
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // minimize(): the callback driver over the reverse-communication Slsqp, with bound-respecting
-// relative finite differences when the problem has no gradient callable (slsqp.md §12.8).
+// relative finite differences when the problem has no gradient callable (slsqp.md §12.8); the
+// checked evaluation and the derivatives every backend shares (solver_internal.hpp).
 #include "tomp/nlp/minimize.hpp"
 
 #include <fmt/format.h>
@@ -10,7 +11,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
+#include "solver_internal.hpp"
 #include "tomp/error.hpp"
 #include "tomp/nlp/slsqp.hpp"
 
@@ -24,7 +27,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // not written by `functions` (uninitialized memory before: "converged" in release builds).
 constexpr std::uint64_t kUnwrittenBits = 0x7ff8'0000'dead'0002;
 
-bool evaluate(const NlpProblem& problem, const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
+}  // namespace
+
+bool detail::evaluate_functions(const NlpProblem& problem,
+                                const Eigen::VectorXd& x,
+                                double& f,
+                                Eigen::VectorXd& c) {
   const Eigen::Index m = problem.num_equalities + problem.num_inequalities;
   const double unwritten = std::bit_cast<double>(kUnwrittenBits);
   c.setConstant(m, unwritten);
@@ -48,6 +56,8 @@ bool evaluate(const NlpProblem& problem, const Eigen::VectorXd& x, double& f, Ei
   if (!ok) f = kNaN;
   return ok && std::isfinite(f) && c.allFinite();
 }
+
+namespace {
 
 double bound_or(const Eigen::VectorXd& v, Eigen::Index i, double fallback) {
   return v.size() == 0 ? fallback : v(i);
@@ -90,10 +100,10 @@ int finite_difference_gradients(const NlpProblem& problem,
     if (options.central_differences && room_up >= hc && room_down >= hc) {
       xp(i) = x(i) + hc;
       const double step_up = xp(i) - x(i);
-      const bool ok_up = evaluate(problem, xp, fp, cp);
+      const bool ok_up = detail::evaluate_functions(problem, xp, fp, cp);
       xp(i) = x(i) - hc;
       const double step_down = x(i) - xp(i);
-      const bool ok_down = evaluate(problem, xp, fm, cm);
+      const bool ok_down = detail::evaluate_functions(problem, xp, fm, cm);
       evaluations += 2;
       xp(i) = x(i);
       if (ok_up && ok_down) {
@@ -111,7 +121,7 @@ int finite_difference_gradients(const NlpProblem& problem,
       if (!(step > 0.0)) continue;
       xp(i) = x(i) + sides[k] * step;
       const double actual = xp(i) - x(i);
-      const bool ok = evaluate(problem, xp, fp, cp);
+      const bool ok = detail::evaluate_functions(problem, xp, fp, cp);
       ++evaluations;
       xp(i) = x(i);
       if (ok && actual != 0.0) {
@@ -125,15 +135,97 @@ int finite_difference_gradients(const NlpProblem& problem,
   return evaluations;
 }
 
-SlsqpSummary minimize(const NlpProblem& problem,
-                      const Eigen::VectorXd& x0,
-                      const SlsqpOptions& options) {
+namespace detail {
+
+void validate_problem(const NlpProblem& problem,
+                      const JacobianStructure& pattern,
+                      const Eigen::VectorXd& x0) {
   if (!problem.functions) throw InvalidArgument("problem.functions: not set");
   if (x0.size() != problem.num_variables)
     throw InvalidArgument(
         fmt::format("x0: size {}, expected {}", x0.size(), problem.num_variables));
+  if (pattern.rows.size() != pattern.cols.size())
+    throw InvalidArgument(
+        fmt::format("structure: {} rows but {} cols", pattern.rows.size(), pattern.cols.size()));
+  if (pattern.gradients && pattern.dense() && problem.num_equalities + problem.num_inequalities > 0)
+    throw InvalidArgument(
+        "structure.gradients: set, but the structure has no entries (the values need their "
+        "positions)");
+  const int m = problem.num_equalities + problem.num_inequalities;
+  std::vector<std::int64_t> positions;
+  positions.reserve(pattern.rows.size());
+  for (std::size_t k = 0; k < pattern.rows.size(); ++k) {
+    const int i = pattern.rows[k];
+    const int j = pattern.cols[k];
+    if (i < 0 || i >= m || j < 0 || j >= problem.num_variables)
+      throw InvalidArgument(
+          fmt::format("structure: entry {} is ({}, {}), outside the {} x {} Jacobian",
+                      k,
+                      i,
+                      j,
+                      m,
+                      problem.num_variables));
+    positions.push_back(static_cast<std::int64_t>(i) * problem.num_variables + j);
+  }
+  std::sort(positions.begin(), positions.end());
+  if (const auto twice = std::adjacent_find(positions.begin(), positions.end());
+      twice != positions.end())
+    throw InvalidArgument(fmt::format("structure: entry ({}, {}) appears twice",
+                                      *twice / problem.num_variables,
+                                      *twice % problem.num_variables));
+}
+
+bool dense_gradients(const NlpProblem& problem,
+                     const JacobianStructure& structure,
+                     const Eigen::VectorXd& x,
+                     double f0,
+                     const Eigen::VectorXd& c0,
+                     const SlsqpOptions& options,
+                     Eigen::VectorXd& g,
+                     Eigen::MatrixXd& jacobian,
+                     int& fd_evaluations) {
+  const Eigen::Index n = problem.num_variables;
+  const Eigen::Index m = problem.num_equalities + problem.num_inequalities;
+  g.setConstant(n, kNaN);
+  jacobian.setConstant(m, n, kNaN);
+  if (problem.gradients) {
+    if (!problem.gradients(x, g, jacobian)) {
+      g.setConstant(n, kNaN);
+      return false;
+    }
+    // Without constraints, a Jacobian from ad::jacobian of an empty vector is 0x0: it has
+    // no entries either way, so take it as the 0 x n it stands for.
+    if (m == 0 && jacobian.size() == 0) jacobian.resize(0, n);
+    return true;
+  }
+  if (structure.gradients) {
+    Eigen::VectorXd values =
+        Eigen::VectorXd::Constant(static_cast<Eigen::Index>(structure.rows.size()), kNaN);
+    if (!structure.gradients(x, g, values)) {
+      g.setConstant(n, kNaN);
+      return false;
+    }
+    jacobian.setZero(m, n);
+    for (std::size_t k = 0; k < structure.rows.size(); ++k)
+      jacobian(structure.rows[k], structure.cols[k]) = values(static_cast<Eigen::Index>(k));
+    return true;
+  }
+  const int used = finite_difference_gradients(problem, x, f0, c0, options, g, jacobian);
+  if (used < 0) {
+    g.setConstant(n, kNaN);
+    return false;
+  }
+  fd_evaluations += used;
+  return true;
+}
+
+SlsqpSummary run_slsqp(const NlpProblem& problem,
+                       const JacobianStructure& structure,
+                       const Eigen::VectorXd& x0,
+                       const SlsqpOptions& options) {
+  validate_problem(problem, structure, x0);
   SlsqpOptions solver_options = options;
-  if (!problem.gradients) {
+  if (!problem.gradients && !structure.gradients) {
     // Difference rows are accurate to about the step: rows that differ by less are
     // dependent (slsqp.md §12.4, §12.8).
     solver_options.dependency_tolerance =
@@ -151,39 +243,46 @@ SlsqpSummary minimize(const NlpProblem& problem,
   Eigen::VectorXd c(m), g(n);
   Eigen::MatrixXd jacobian(m, n);
   int fd_evaluations = 0;
-  auto gradients = [&](const Eigen::VectorXd& x) {
-    g.setConstant(n, kNaN);
-    jacobian.setConstant(m, n, kNaN);
-    if (problem.gradients) {
-      if (!problem.gradients(x, g, jacobian)) g.setConstant(n, kNaN);
-      // Without constraints, a Jacobian from ad::jacobian of an empty vector is 0x0: it has
-      // no entries either way, so take it as the 0 x n it stands for.
-      if (m == 0 && jacobian.size() == 0) jacobian.resize(0, n);
-    } else {
-      const int used = finite_difference_gradients(problem, x, f, c, options, g, jacobian);
-      if (used < 0) {
-        g.setConstant(n, kNaN);
-      } else {
-        fd_evaluations += used;
-      }
-    }
-    solver.set_gradients(g, jacobian);
-  };
   Request request = solver.start(x0);
   while (request != Request::kDone) {
     const Eigen::VectorXd& x = solver.x();
     if (request == Request::kEvaluateFunctions || request == Request::kEvaluateAll) {
-      evaluate(problem, x, f, c);
+      evaluate_functions(problem, x, f, c);
       solver.set_functions(f, c);
     }
     // For kEvaluateGradients, f and c still hold the values at x (the accepted trial point),
     // which the finite differences need.
-    if (request == Request::kEvaluateGradients || request == Request::kEvaluateAll) gradients(x);
+    if (request == Request::kEvaluateGradients || request == Request::kEvaluateAll) {
+      dense_gradients(problem, structure, x, f, c, options, g, jacobian, fd_evaluations);
+      solver.set_gradients(g, jacobian);
+    }
     request = solver.resume();
   }
   SlsqpSummary summary = solver.summary();
   summary.finite_difference_evaluations = fd_evaluations;
   return summary;
+}
+
+double max_violation(const Eigen::VectorXd& c, int num_equalities) {
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < c.size(); ++j)
+    worst = std::max(worst, j < num_equalities ? std::abs(c(j)) : std::max(0.0, -c(j)));
+  return worst;
+}
+
+}  // namespace detail
+
+SlsqpSummary minimize(const NlpProblem& problem,
+                      const Eigen::VectorXd& x0,
+                      const SlsqpOptions& options) {
+  return detail::run_slsqp(problem, {}, x0, options);
+}
+
+SolverSummary minimize(const NlpProblem& problem,
+                       const Eigen::VectorXd& x0,
+                       const SolverOptions& options,
+                       const JacobianStructure& structure) {
+  return make_solver(options)->solve(problem, x0, structure);
 }
 
 }  // namespace tomp::nlp

@@ -90,7 +90,7 @@ void solve_and_check(const HsProblem& p, bool analytic) {
       return true;
     };
   }
-  const auto summary = tomp::nlp::minimize(problem, p.x0, {});
+  const auto summary = tomp::nlp::minimize(problem, p.x0, tomp::nlp::SlsqpOptions{});
   double f = 0.0;
   Eigen::VectorXd c;
   p.functions(summary.x, f, c);

@@ -18,6 +18,7 @@
 
 #include "tomp/nlp/problem.hpp"
 #include "tomp/nlp/slsqp_options.hpp"
+#include "tomp/nlp/solver.hpp"
 #include "tomp/ocp/options.hpp"
 #include "tomp/ocp/problem.hpp"
 
@@ -50,6 +51,9 @@ struct NlpFile {
   std::vector<std::string> constraint_names;  ///< rows of c: equalities first, then inequalities
   bool maximize = false;                      ///< the file says maximize
   nlp::SlsqpOptions options;                  ///< from [options] and the overrides
+  /// The backend (`nlp_solver`); options holds the fields every backend reads (see
+  /// nlp::SolverOptions::common): solve with SolverOptions{.solver = solver, .common = options}.
+  nlp::NlpSolver solver = nlp::NlpSolver::kSlsqp;
 };
 
 /// An optimal-control file, ready for ocp::solve.

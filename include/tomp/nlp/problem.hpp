@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// A nonlinear program given as callables, for tomp::nlp::minimize.
+// A nonlinear program given as callables, for tomp::nlp::minimize and the NLP solvers
+// (tomp/nlp/solver.hpp), and the optional sparse structure of its Jacobian.
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
+#include <vector>
 
 namespace tomp::nlp {
 
@@ -23,6 +25,25 @@ struct NlpProblem {
   /// When empty, minimize() uses finite differences of `functions`.
   std::function<bool(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& jacobian)>
       gradients;
+};
+
+/// Optional, beside an NlpProblem: where its Jacobian (m x n) can be nonzero, for a sparse
+/// backend (IPOPT factorizes only these entries; SLSQP is dense anyway). Entry k is
+/// (rows[k], cols[k]); each position appears at most once. Entries outside the pattern must
+/// be zero: a sparse backend never reads them. Empty rows and cols mean dense. (A separate
+/// type, not fields of NlpProblem, so that NlpProblem's positional initializers stay valid.)
+struct JacobianStructure {
+  std::vector<int> rows;  ///< row indices in [0, m)
+  std::vector<int> cols;  ///< column indices in [0, n), as many as rows
+  /// Optional: g (n) and the Jacobian's values at the entries (values arrives sized nnz, in
+  /// entry order), so that a large sparse Jacobian is never formed densely. Preferred over
+  /// NlpProblem::gradients by the sparse backend; SLSQP scatters it into its dense Jacobian
+  /// when NlpProblem::gradients is empty. Returns false when x cannot be evaluated.
+  std::function<bool(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::VectorXd& values)>
+      gradients;
+
+  /// True when no entries are given (dense).
+  bool dense() const noexcept { return rows.empty() && cols.empty(); }
 };
 
 }  // namespace tomp::nlp
