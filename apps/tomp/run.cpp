@@ -96,7 +96,8 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log, const IterateS
     return interrupt_signal() != 0 ? nlp::CallbackAction::kStop : action;
   };
   RunResult out;
-  auto summary = nlp::minimize(file.problem, file.guess, options);
+  auto summary = nlp::minimize(
+      file.problem, file.guess, nlp::SolverOptions{.solver = file.solver, .common = options});
   out.status = ocp::solve_status_of(summary.status);
   out.objective = sign * summary.objective;
   out.max_constraint_violation = summary.max_constraint_violation;
@@ -106,7 +107,7 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log, const IterateS
   return out;
 }
 
-std::string nlp_report(const loader::NlpFile& file, const nlp::SlsqpSummary& s, double objective) {
+std::string nlp_report(const loader::NlpFile& file, const nlp::SolverSummary& s, double objective) {
   std::string out;
   out +=
       fmt::format("status:                   {}\n", ocp::to_string(ocp::solve_status_of(s.status)));
@@ -124,7 +125,12 @@ std::string nlp_report(const loader::NlpFile& file, const nlp::SlsqpSummary& s, 
   out += fmt::format("function evaluations:     {}\n",
                      s.function_evaluations + s.finite_difference_evaluations);
   out += fmt::format("gradient evaluations:     {}\n", s.gradient_evaluations);
-  out += fmt::format("Hessian resets:           {}\n", s.hessian_resets);
+  if (s.solver == nlp::NlpSolver::kSlsqp) {
+    out += fmt::format("Hessian resets:           {}\n", s.hessian_resets);
+  } else {
+    out += fmt::format(
+        "NLP solver:               {} ({})\n", nlp::to_string(s.solver), s.backend_status);
+  }
   out += fmt::format("solve time:               {:.6f} s\n", s.wall_seconds);
   if (s.start_point_clipped) {
     out += "note:                     the guess was clipped into the bounds\n";
@@ -183,7 +189,7 @@ std::string summary_of(const loader::ProblemFile& file, const RunResult& run) {
     out += solution->full_report();
   } else {
     out += nlp_report(std::get<loader::NlpFile>(file.content),
-                      std::get<nlp::SlsqpSummary>(run.result),
+                      std::get<nlp::SolverSummary>(run.result),
                       run.objective);
   }
   const auto context = context_of(file);

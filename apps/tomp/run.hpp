@@ -13,14 +13,14 @@
 
 #include "tomp/io/result_context.hpp"
 #include "tomp/loader/problem_file.hpp"
-#include "tomp/nlp/slsqp_summary.hpp"
+#include "tomp/nlp/solver.hpp"
 #include "tomp/ocp/solution.hpp"
 
 namespace tomp::cli {
 
 /// The outcome of one solve.
 struct RunResult {
-  std::variant<ocp::Solution, nlp::SlsqpSummary> result;
+  std::variant<ocp::Solution, nlp::SolverSummary> result;
   ocp::SolveStatus status = ocp::SolveStatus::kNumericalError;  ///< in the contract's terms
   double objective = 0.0;                                       ///< as stated by the file
   double max_constraint_violation = 0.0;

@@ -127,7 +127,7 @@ ExitStatus solve_command(const SolveArguments& arguments) {
       const auto text =
           file.is_ocp()
               ? io::ocp_result_json(std::get<ocp::Solution>(result.result), context)
-              : io::nlp_result_json(std::get<nlp::SlsqpSummary>(result.result),
+              : io::nlp_result_json(std::get<nlp::SolverSummary>(result.result),
                                     std::get<loader::NlpFile>(file.content).variable_names,
                                     context);
       io::write_file_atomically(arguments.json, text);

@@ -138,6 +138,12 @@ std::string ocp_result_json(const ocp::Solution& solution, const ResultContext& 
 std::string nlp_result_json(const nlp::SlsqpSummary& summary,
                             std::span<const std::string> variable_names,
                             const ResultContext& context) {
+  return nlp_result_json(nlp::summary_of(summary), variable_names, context);
+}
+
+std::string nlp_result_json(const nlp::SolverSummary& summary,
+                            std::span<const std::string> variable_names,
+                            const ResultContext& context) {
   if (static_cast<Eigen::Index>(variable_names.size()) != summary.x.size()) {
     throw InvalidArgument("nlp_result_json: " + std::to_string(variable_names.size()) +
                           " variable names for " + std::to_string(summary.x.size()) + " variables");

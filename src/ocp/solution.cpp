@@ -33,30 +33,28 @@ const char* to_string(SolveStatus status) {
 }
 
 SolveStatus solve_status_of(nlp::SlsqpStatus status) noexcept {
+  return solve_status_of(nlp::status_of(status));
+}
+
+SolveStatus solve_status_of(nlp::SolverStatus status) noexcept {
+  // No default: a new NLP status is a -Wswitch warning (an error with TOMP_WERROR) here.
   switch (status) {
-    case nlp::SlsqpStatus::kConverged:
+    case nlp::SolverStatus::kConverged:
       return SolveStatus::kConverged;
-    case nlp::SlsqpStatus::kIterationLimit:
+    case nlp::SolverStatus::kIterationLimit:
       return SolveStatus::kIterationLimit;
-    case nlp::SlsqpStatus::kLineSearchFailed:
+    case nlp::SolverStatus::kLineSearchFailed:
       return SolveStatus::kLineSearchFailed;
-    case nlp::SlsqpStatus::kInfeasible:
+    case nlp::SolverStatus::kInfeasible:
       return SolveStatus::kInfeasible;
-    case nlp::SlsqpStatus::kInterrupted:
-      return SolveStatus::kInterrupted;
-    case nlp::SlsqpStatus::kUnbounded:
-      return SolveStatus::kUnbounded;
-    case nlp::SlsqpStatus::kQpIterationLimit:
-    case nlp::SlsqpStatus::kSingularHessian:
-    case nlp::SlsqpStatus::kSingularEqualities:
-    case nlp::SlsqpStatus::kRankDeficient:
-      return SolveStatus::kSubproblemFailed;
-    case nlp::SlsqpStatus::kNumericalError:
-    case nlp::SlsqpStatus::kNonFiniteStart:
-    case nlp::SlsqpStatus::kNonFiniteGradient:
-    case nlp::SlsqpStatus::kNotStarted:
-    case nlp::SlsqpStatus::kRunning:
+    case nlp::SolverStatus::kNumericalError:
       return SolveStatus::kNumericalError;
+    case nlp::SolverStatus::kInterrupted:
+      return SolveStatus::kInterrupted;
+    case nlp::SolverStatus::kUnbounded:
+      return SolveStatus::kUnbounded;
+    case nlp::SolverStatus::kSubproblemFailed:
+      return SolveStatus::kSubproblemFailed;
   }
   return SolveStatus::kNumericalError;
 }

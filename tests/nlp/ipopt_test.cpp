@@ -448,4 +448,35 @@ TEST_F(Ipopt, SolvesTheHsProblemFiles) {
   EXPECT_EQ(files, 33);
 }
 
+TEST(NlpSolverOption, ProblemFilesSelectTheBackend) {
+  constexpr const char* kNlp = R"toml(
+[variables]
+x = { guess = 1.0 }
+[objective]
+minimize = "(x - 2)^2"
+[options]
+nlp_solver = "%s"
+)toml";
+  auto text = [&](const char* solver) {
+    std::string out = kNlp;
+    out.replace(out.find("%s"), 2, solver);
+    return out;
+  };
+  const auto slsqp = tomp::loader::parse_problem_file(text("slsqp"), "t.toml");
+  EXPECT_EQ(std::get<tomp::loader::NlpFile>(slsqp.content).solver, NlpSolver::kSlsqp);
+  EXPECT_THAT(
+      [&] { tomp::loader::parse_problem_file(text("IPOPT"), "t.toml"); },
+      ::testing::ThrowsMessage<tomp::Error>(::testing::HasSubstr(
+          R"(options.nlp_solver: unknown NLP solver "IPOPT" (expected "slsqp" or "ipopt"))")));
+  if (!tomp::nlp::is_available(NlpSolver::kIpopt)) GTEST_SKIP() << "built without IPOPT";
+  const auto ipopt = tomp::loader::parse_problem_file(text("ipopt"), "t.toml");
+  const auto& file = std::get<tomp::loader::NlpFile>(ipopt.content);
+  EXPECT_EQ(file.solver, NlpSolver::kIpopt);
+  const auto summary = tomp::nlp::minimize(
+      file.problem, file.guess, SolverOptions{.solver = file.solver, .common = file.options});
+  EXPECT_EQ(summary.solver, NlpSolver::kIpopt);
+  EXPECT_EQ(summary.status, SolverStatus::kConverged) << summary.message;
+  EXPECT_NEAR(summary.x(0), 2.0, 1e-6);
+}
+
 }  // namespace

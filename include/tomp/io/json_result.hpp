@@ -9,6 +9,7 @@
 
 #include "tomp/io/result_context.hpp"
 #include "tomp/nlp/slsqp_summary.hpp"
+#include "tomp/nlp/solver.hpp"
 #include "tomp/ocp/solution.hpp"
 
 namespace tomp::io {
@@ -28,6 +29,11 @@ std::string ocp_result_json(const ocp::Solution& solution, const ResultContext& 
 /// context.maximize); evaluations.functions counts every evaluation of f and c (the solver's
 /// and those of finite differences); evaluations.rhs is 0 (there is no ODE).
 /// variable_names has one entry per entry of summary.x.
+std::string nlp_result_json(const nlp::SolverSummary& summary,
+                            std::span<const std::string> variable_names,
+                            const ResultContext& context);
+
+/// The same for SLSQP's own summary (converted by nlp::summary_of).
 std::string nlp_result_json(const nlp::SlsqpSummary& summary,
                             std::span<const std::string> variable_names,
                             const ResultContext& context);
