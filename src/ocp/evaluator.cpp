@@ -16,6 +16,55 @@ namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
+/// Runs body(thread, item) for every item in [0, count) on `threads` threads (thread t takes
+/// items t, t + threads, ...; thread 0 is the caller's). A body returning false ends its
+/// thread's share (so which failure each thread reports does not depend on timing). An exception of
+/// a model function (a bounds-checked access, or the user's own) must not escape a std::thread
+/// (std::terminate): each thread catches it with its item, and after the join the one of the lowest
+/// item is rethrown, as in a serial run. When the system refuses a thread, its share runs on the
+/// calling thread: the results are the same, only later.
+template <class Body>
+void for_each_item(int threads, int count, Body&& body) {
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  std::vector<int> error_item(static_cast<std::size_t>(threads), count);
+  std::atomic<bool> stop{false};
+  auto work = [&](int thread) {
+    for (int item = thread; item < count && !stop.load(std::memory_order_relaxed);
+         item += threads) {
+      try {
+        if (!body(thread, item)) {
+          return;
+        }
+      } catch (...) {
+        errors[static_cast<std::size_t>(thread)] = std::current_exception();
+        error_item[static_cast<std::size_t>(thread)] = item;
+        stop = true;
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));  // only the thread constructor may throw
+  int started = 1;
+  try {
+    for (; started < threads; ++started) {
+      pool.emplace_back(work, started);
+    }
+  } catch (const std::system_error&) {
+  }
+  work(0);
+  for (int thread = started; thread < threads; ++thread) {
+    work(thread);
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  const auto first_error = std::min_element(error_item.begin(), error_item.end());
+  if (*first_error < count) {
+    std::rethrow_exception(errors[static_cast<std::size_t>(first_error - error_item.begin())]);
+  }
+}
+
 }  // namespace
 
 Evaluator::Evaluator(const Transcription& transcription,
@@ -25,12 +74,17 @@ Evaluator::Evaluator(const Transcription& transcription,
       options_(options),
       method_(method),
       nominal_(transcription, options, options.ode_tolerance) {
+  // More threads than variables (or chunks of directions) would idle: each thread
+  // differentiates whole variables (chunks).
+  const int n = std::max(1, transcription.num_variables());
+  const int threads = std::clamp(options.threads, 1, n);
   if (method_ == GradientMethod::kExact) {
-    dual_ =
-        std::make_unique<Simulator<GradientDual>>(transcription, options, options.ode_tolerance);
+    const int chunks = (n + kGradientDirections - 1) / kGradientDirections;
+    for (int i = 0; i < std::min(threads, chunks); ++i) {
+      duals_.push_back(
+          std::make_unique<Simulator<GradientDual>>(transcription, options, options.ode_tolerance));
+    }
   }
-  // More threads than variables would idle: each thread differentiates whole variables.
-  const int threads = std::clamp(options.threads, 1, std::max(1, transcription.num_variables()));
   for (int i = 0; i < threads; ++i) {
     perturbed_.push_back(
         std::make_unique<Simulator<double>>(transcription, options, options.ode_tolerance));
@@ -41,8 +95,8 @@ Evaluator::~Evaluator() = default;
 
 long Evaluator::rhs_evaluations() const {
   long total = nominal_.rhs_evaluations();
-  if (dual_) {
-    total += dual_->rhs_evaluations();
+  for (const auto& simulator : duals_) {
+    total += simulator->rhs_evaluations();
   }
   for (const auto& simulator : perturbed_) {
     total += simulator->rhs_evaluations();
@@ -101,6 +155,26 @@ bool Evaluator::central_gradients(const Eigen::VectorXd& x,
   return ensure_nominal(x) && difference_gradients(true, true, g, jacobian);
 }
 
+RunPlan Evaluator::plan_for(std::span<const int> variables) const {
+  const auto& tr = *transcription_;
+  RunPlan plan;
+  if (tr.num_nodes() == 1) {
+    plan.first_breakpoint = std::numeric_limits<int>::max();
+    for (const int j : variables) {
+      plan.first_breakpoint = std::min(plan.first_breakpoint, tr.first_influence(j));
+    }
+    return plan;
+  }
+  plan.segments.assign(static_cast<std::size_t>(tr.num_nodes()), 0);
+  for (const int j : variables) {
+    const auto& range = tr.influence(j);
+    for (int q = range.first; q <= range.last; ++q) {
+      plan.segments[static_cast<std::size_t>(q)] = 1;
+    }
+  }
+  return plan;
+}
+
 bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
   const auto& tr = *transcription_;
   const int n = tr.num_variables();
@@ -109,37 +183,53 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
   jacobian.resize(m, n);
   const Eigen::VectorXd physical = tr.to_physical(nominal_x_);
   // Directions are grouped by the breakpoint where their influence starts, so that a
-  // chunk of late knot values starts its integration late (see Simulator::run_from).
+  // chunk of late knot values (or of late node states) integrates a late part only (see
+  // Simulator::run_from).
   std::vector<int> order(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
   std::stable_sort(order.begin(), order.end(), [&](int l, int r) {
     return tr.first_influence(l) < tr.first_influence(r);
   });
-  Vector<GradientDual> x(n);
-  Vector<GradientDual> c;
-  for (int first = 0; first < n; first += kGradientDirections) {
+  const int chunks = (n + kGradientDirections - 1) / kGradientDirections;
+  const int threads = static_cast<int>(duals_.size());
+  std::vector<std::string> failures(static_cast<std::size_t>(threads));
+  std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
+  std::vector<Vector<GradientDual>> cs(static_cast<std::size_t>(threads));
+  for_each_item(threads, chunks, [&](int thread, int chunk) {
+    Simulator<GradientDual>& dual = *duals_[static_cast<std::size_t>(thread)];
+    auto& x = xs[static_cast<std::size_t>(thread)];
+    auto& c = cs[static_cast<std::size_t>(thread)];
+    const int first = chunk * kGradientDirections;
     const int count = std::min(kGradientDirections, n - first);
+    x.resize(n);
     for (int j = 0; j < n; ++j) {
       x[j] = GradientDual(physical[j]);
     }
+    const std::span<const int> directions(order.data() + first, static_cast<std::size_t>(count));
     for (int d = 0; d < count; ++d) {
       // Seed d/dx_scaled: x_physical = scale * x_scaled.
-      const int j = order[static_cast<std::size_t>(first + d)];
+      const int j = directions[static_cast<std::size_t>(d)];
       x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
     }
-    const int first_breakpoint = tr.first_influence(order[static_cast<std::size_t>(first)]);
-    const auto status = dual_->run_from(x, steps_, first_breakpoint, nominal_);
+    const auto status = dual.run_from(x, steps_, plan_for(directions), nominal_);
     if (!status.ok) {
-      message_ = "exact gradients: " + status.message;
+      failures[static_cast<std::size_t>(thread)] = "exact gradients: " + status.message;
       return false;
     }
-    dual_->constraints(c);
+    dual.constraints(c);
     for (int d = 0; d < count; ++d) {
-      const int j = order[static_cast<std::size_t>(first + d)];
-      g[j] = dual_->objective().derivative(d);
+      const int j = directions[static_cast<std::size_t>(d)];
+      g[j] = dual.objective().derivative(d);
       for (int i = 0; i < m; ++i) {
         jacobian(i, j) = c[i].derivative(d);
       }
+    }
+    return true;
+  });
+  for (const auto& failure : failures) {
+    if (!failure.empty()) {
+      message_ = failure;
+      return false;
     }
   }
   return true;
@@ -160,78 +250,44 @@ bool Evaluator::difference_gradients(bool central,
 
   const int threads = static_cast<int>(perturbed_.size());
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
-  // An exception of a model function (a bounds-checked access, or the user's own) must not
-  // escape a std::thread (std::terminate): each share catches it with the variable it was
-  // differentiating; the others stop early, and after the join the caller rethrows the one
-  // of the lowest variable.
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  std::vector<int> error_variable(static_cast<std::size_t>(threads), n);
-  std::atomic<bool> stop{false};
-  auto work = [&](int thread) {
+  std::vector<Eigen::VectorXd> c_pluses(static_cast<std::size_t>(threads));
+  std::vector<Eigen::VectorXd> c_minuses(static_cast<std::size_t>(threads));
+  for_each_item(threads, n, [&](int thread, int j) {
     Simulator<double>& simulator = *perturbed_[static_cast<std::size_t>(thread)];
-    Eigen::VectorXd c_plus, c_minus;
-    for (int j = thread; j < n && !stop.load(std::memory_order_relaxed); j += threads) {
-      try {
-        const double h = std::max(delta, std::abs(nominal_x_[j]) * delta);
-        const bool up_ok = nominal_x_[j] + h <= tr.upper()[j];
-        const bool down_ok = nominal_x_[j] - h >= tr.lower()[j];
-        auto evaluate = [&](double step, double& f, Eigen::VectorXd& c) {
-          Eigen::VectorXd x = nominal_x_;
-          x[j] += step;
-          const auto status =
-              complete_runs
-                  ? simulator.run(tr.to_physical(x), &steps_)
-                  : simulator.run_from(tr.to_physical(x), steps_, tr.first_influence(j), nominal_);
-          if (!status.ok) {
-            failures[static_cast<std::size_t>(thread)] = status.message;
-            return false;
-          }
-          f = simulator.objective();
-          simulator.constraints(c);
-          return true;
-        };
-        double f_plus = 0.0, f_minus = 0.0;
-        if (central && up_ok && down_ok) {
-          if (!evaluate(h, f_plus, c_plus) || !evaluate(-h, f_minus, c_minus)) return;
-          g[j] = (f_plus - f_minus) / (2.0 * h);
-          jacobian.col(j) = (c_plus - c_minus) / (2.0 * h);
-        } else {
-          // One-sided, away from a bound the perturbation would cross.
-          const double step = up_ok ? h : -h;
-          if (!evaluate(step, f_plus, c_plus)) return;
-          g[j] = (f_plus - f_) / step;
-          jacobian.col(j) = (c_plus - c_) / step;
-        }
-      } catch (...) {
-        errors[static_cast<std::size_t>(thread)] = std::current_exception();
-        error_variable[static_cast<std::size_t>(thread)] = j;
-        stop = true;
-        return;
+    auto& c_plus = c_pluses[static_cast<std::size_t>(thread)];
+    auto& c_minus = c_minuses[static_cast<std::size_t>(thread)];
+    const double h = std::max(delta, std::abs(nominal_x_[j]) * delta);
+    const bool up_ok = nominal_x_[j] + h <= tr.upper()[j];
+    const bool down_ok = nominal_x_[j] - h >= tr.lower()[j];
+    const RunPlan plan = plan_for(std::span<const int>(&j, 1));
+    auto evaluate = [&](double step, double& f, Eigen::VectorXd& c) {
+      Eigen::VectorXd x = nominal_x_;
+      x[j] += step;
+      const auto status = complete_runs
+                              ? simulator.run(tr.to_physical(x), &steps_)
+                              : simulator.run_from(tr.to_physical(x), steps_, plan, nominal_);
+      if (!status.ok) {
+        failures[static_cast<std::size_t>(thread)] = status.message;
+        return false;
       }
+      f = simulator.objective();
+      simulator.constraints(c);
+      return true;
+    };
+    double f_plus = 0.0, f_minus = 0.0;
+    if (central && up_ok && down_ok) {
+      if (!evaluate(h, f_plus, c_plus) || !evaluate(-h, f_minus, c_minus)) return false;
+      g[j] = (f_plus - f_minus) / (2.0 * h);
+      jacobian.col(j) = (c_plus - c_minus) / (2.0 * h);
+    } else {
+      // One-sided, away from a bound the perturbation would cross.
+      const double step = up_ok ? h : -h;
+      if (!evaluate(step, f_plus, c_plus)) return false;
+      g[j] = (f_plus - f_) / step;
+      jacobian.col(j) = (c_plus - c_) / step;
     }
-  };
-  // Share 0 runs on the caller's thread. When the system refuses a thread, the shares
-  // without one run there too: the results are the same, only later.
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads - 1));  // only the thread constructor may throw
-  int started = 1;
-  try {
-    for (; started < threads; ++started) {
-      pool.emplace_back(work, started);
-    }
-  } catch (const std::system_error&) {
-  }
-  work(0);
-  for (int thread = started; thread < threads; ++thread) {
-    work(thread);
-  }
-  for (auto& t : pool) {
-    t.join();
-  }
-  const auto first_error = std::min_element(error_variable.begin(), error_variable.end());
-  if (*first_error < n) {
-    std::rethrow_exception(errors[static_cast<std::size_t>(first_error - error_variable.begin())]);
-  }
+    return true;
+  });
   for (const auto& failure : failures) {
     if (!failure.empty()) {
       message_ = "finite differences: " + failure;

@@ -4,9 +4,14 @@
 // kGradientDirections directions) or finite differences (forward as Kraft 1994 eqs.
 // 2.19–2.21, or central); every derivative run replays the step sequence of the nominal
 // simulation at x, so derivatives are those of the discrete trajectory behind f and c.
+// A derivative run integrates only the part of the trajectory its variables move (single
+// shooting: from the first breakpoint they act on; multiple shooting: the segments they
+// act on), and the runs are shared among `threads` threads with results independent of
+// their number.
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "simulator.hpp"
@@ -50,14 +55,16 @@ class Evaluator {
                             bool complete_runs,
                             Eigen::VectorXd& g,
                             Eigen::MatrixXd& jacobian);
+  // The parts of the trajectory that the variables in `variables` move.
+  RunPlan plan_for(std::span<const int> variables) const;
 
   const Transcription* transcription_;
   SolveOptions options_;
   GradientMethod method_;
   Simulator<double> nominal_;
-  std::unique_ptr<Simulator<GradientDual>> dual_;
-  std::vector<std::unique_ptr<Simulator<double>>> perturbed_;  // one per thread
-  Eigen::VectorXd nominal_x_;                                  // scaled point of the nominal run
+  std::vector<std::unique_ptr<Simulator<GradientDual>>> duals_;  // one per thread
+  std::vector<std::unique_ptr<Simulator<double>>> perturbed_;    // one per thread
+  Eigen::VectorXd nominal_x_;                                    // scaled point of the nominal run
   bool nominal_valid_ = false;
   std::vector<double> steps_;  // its step sequence
   double f_ = 0.0;

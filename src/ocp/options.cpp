@@ -39,6 +39,25 @@ GradientMethod parse_gradient_method(std::string_view name) {
       name));
 }
 
+const char* to_string(TranscriptionMethod method) {
+  switch (method) {
+    case TranscriptionMethod::kSingle:
+      return "single";
+    case TranscriptionMethod::kMultiple:
+      return "multiple";
+  }
+  return "unknown";
+}
+
+TranscriptionMethod parse_transcription_method(std::string_view name) {
+  for (const TranscriptionMethod candidate :
+       {TranscriptionMethod::kSingle, TranscriptionMethod::kMultiple}) {
+    if (name == to_string(candidate)) return candidate;
+  }
+  throw InvalidArgument(
+      fmt::format(R"(unknown transcription '{}': expected one of "single", "multiple")", name));
+}
+
 void SolveOptions::validate() const {
   std::vector<std::string> problems;
   auto positive = [&](const char* name, double value) {
@@ -85,6 +104,16 @@ void SolveOptions::validate() const {
     problems.push_back(
         fmt::format("gradients = {} is not a GradientMethod (exact, forward, central, automatic)",
                     static_cast<int>(gradients)));
+  }
+  if (std::string(to_string(transcription)) == "unknown") {
+    problems.push_back(
+        fmt::format("transcription = {} is not a TranscriptionMethod (single, multiple)",
+                    static_cast<int>(transcription)));
+  }
+  if (shooting_segments < 0) {
+    problems.push_back(
+        fmt::format("shooting_segments = {} must be at least 0 (0: one per control interval)",
+                    shooting_segments));
   }
   if (!(max_memory_mb > 0.0)) {
     problems.push_back(fmt::format("max_memory_mb = {} must be positive", max_memory_mb));

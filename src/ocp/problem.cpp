@@ -145,6 +145,15 @@ void Problem::set_initial_guess(State s, double value) {
   states_.at(static_cast<std::size_t>(s.index)).options.initial_guess = value;
 }
 
+void Problem::set_state_guess(State s, double value) {
+  set_state_guess(s, [value](double) { return value; });
+}
+
+void Problem::set_state_guess(State s, std::function<double(double)> guess) {
+  check_handle("set_state_guess", "State", s.index, states_.size());
+  states_.at(static_cast<std::size_t>(s.index)).guess = std::move(guess);
+}
+
 void Problem::set_control_grid(Control c, control::KnotGrid grid) {
   check_handle("set_control_grid", "Control", c.index, controls_.size());
   auto& control = controls_.at(static_cast<std::size_t>(c.index));

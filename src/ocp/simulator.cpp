@@ -115,6 +115,13 @@ void Simulator<T>::unpack(const Vector<T>& x) {
     const int variable = tr.initial_state_variable(i);
     y0_[i] = variable >= 0 ? x[variable] : T(*states[static_cast<std::size_t>(i)].options.initial);
   }
+  node_states_.resize(num_states_, tr.num_nodes());
+  node_states_.col(0) = y0_.head(num_states_);
+  for (int q = 1; q < tr.num_nodes(); ++q) {
+    for (int i = 0; i < num_states_; ++i) {
+      node_states_(i, q) = x[tr.node_variable(q, i)];
+    }
+  }
   for (std::size_t k = 0; k < problem.events().size(); ++k) {
     event_times_[k] = time_of(problem.events()[k], parameters_, "event time");
     event_s_[k] = (event_times_[k] - a_) / h_;
@@ -225,26 +232,46 @@ SimulationStatus Simulator<T>::run(const Vector<T>& x,
     return status;
   }
   plan_samples(extra_samples);
-  const auto status = integrate(replay, 0, nullptr);
+  const auto status = integrate(replay, {}, nullptr, transcription_->num_nodes());
   return status.ok ? finish(extra_samples) : status;
+}
+
+template <class T>
+SimulationStatus Simulator<T>::propagate(const Vector<T>& x) {
+  unpack(x);
+  breakpoints_reached_ = 0;
+  if (!(value_of(h_) > 0.0)) {
+    return {false, fmt::format("the time horizon b - a = {} is not positive", value_of(h_)), 0.0};
+  }
+  if (auto status = check_events(); !status.ok) {
+    return status;
+  }
+  plan_samples({});
+  return integrate(nullptr, {}, nullptr, 1);
 }
 
 template <class T>
 SimulationStatus Simulator<T>::run_from(const Vector<T>& x,
                                         const std::vector<double>& replay,
-                                        int first_breakpoint,
+                                        const RunPlan& plan,
                                         const Simulator<double>& nominal) {
   unpack(x);
   if (auto status = check_events(); !status.ok) {
     return status;
   }
   plan_samples({});
-  // From the start nothing is taken from the nominal run (the seeded variables may move
-  // the initial state or the event times). A later start means control knot values only,
-  // which leave the sample times as they are.
-  const Simulator<double>* before_start = first_breakpoint > 0 ? &nominal : nullptr;
-  TOMP_ASSERT(before_start == nullptr || nominal.unique_s_ == unique_s_);
-  const auto status = integrate(&replay, first_breakpoint, before_start);
+  // From the start of every segment nothing is taken from the nominal run (the seeded
+  // variables may move the initial state or the event times). A later start, or segments
+  // left out, mean control knot values and node states only, which leave the sample times
+  // as they are.
+  const int segments = transcription_->num_nodes();
+  bool partial = plan.first_breakpoint > 0;
+  for (int q = 0; q < segments; ++q) {
+    partial = partial || !plan.integrates(q);
+  }
+  const Simulator<double>* taken = partial ? &nominal : nullptr;
+  TOMP_ASSERT(taken == nullptr || nominal.unique_s_ == unique_s_);
+  const auto status = integrate(&replay, plan, taken, segments);
   return status.ok ? finish({}) : status;
 }
 
@@ -277,92 +304,153 @@ void Simulator<T>::plan_samples(const std::vector<double>& extra_samples) {
 }
 
 template <class T>
+void Simulator<T>::take_nominal_segment(int q,
+                                        const Simulator<double>& nominal,
+                                        std::size_t& next_sample) {
+  const auto& tr = *transcription_;
+  const int first = tr.node_breakpoint(q);
+  const int end = tr.node_end_breakpoint(q);
+  for (int k = first; k <= end; ++k) {
+    breakpoint_states_.col(k) = nominal.breakpoint_states_.col(k).template cast<T>();
+  }
+  const double end_s = tr.breakpoints()[static_cast<std::size_t>(end)];
+  while (next_sample < unique_s_.size() && unique_s_[next_sample] <= end_s) {
+    unique_states_.col(static_cast<Eigen::Index>(next_sample)) =
+        nominal.unique_states_.col(static_cast<Eigen::Index>(next_sample)).template cast<T>();
+    ++next_sample;
+  }
+  segment_ends_.col(q) = nominal.segment_ends_.col(q).template cast<T>();
+}
+
+template <class T>
 SimulationStatus Simulator<T>::integrate(const std::vector<double>* replay,
-                                         int first_breakpoint,
-                                         const Simulator<double>* nominal) {
-  const auto& breakpoints = transcription_->breakpoints();
+                                         const RunPlan& plan,
+                                         const Simulator<double>* nominal,
+                                         int num_segments) {
+  const auto& tr = *transcription_;
+  const auto& breakpoints = tr.breakpoints();
+  const int last_breakpoint = static_cast<int>(breakpoints.size()) - 1;
   breakpoint_states_.resize(num_augmented_, static_cast<Eigen::Index>(breakpoints.size()));
-  const double start = breakpoints[static_cast<std::size_t>(first_breakpoint)];
+  segment_ends_.resize(num_augmented_, num_segments);
+  recorded_.clear();
+  breakpoints_reached_ = 0;
   std::size_t next_sample = 0;
-  if (nominal != nullptr) {
-    // Before the start the trajectory is the nominal one: its values, zero derivatives.
-    for (int k = 0; k <= first_breakpoint; ++k) {
-      breakpoint_states_.col(k) = nominal->breakpoint_states_.col(k).template cast<T>();
-    }
-    while (next_sample < unique_s_.size() && unique_s_[next_sample] <= start) {
-      unique_states_.col(static_cast<Eigen::Index>(next_sample)) =
-          nominal->unique_states_.col(static_cast<Eigen::Index>(next_sample)).template cast<T>();
-      ++next_sample;
-    }
-  } else {
-    breakpoint_states_.col(0) = y0_;
-    while (next_sample < unique_s_.size() && unique_s_[next_sample] <= 0.0) {
-      unique_states_.col(static_cast<Eigen::Index>(next_sample++)) = y0_;
-    }
-  }
-  integrator_.reset(start, breakpoint_states_.col(first_breakpoint));
   std::size_t replay_index = 0;
-  if (replay != nullptr) {
-    while (replay_index < replay->size() && (*replay)[replay_index] <= start) {
-      ++replay_index;
-    }
-  }
   SimulationStatus status;
-  for (auto k = static_cast<std::size_t>(first_breakpoint); k + 1 < breakpoints.size(); ++k) {
-    const double end = breakpoints[k + 1];
-    std::size_t last_sample = next_sample;
-    while (last_sample < unique_s_.size() && unique_s_[last_sample] <= end) {
-      ++last_sample;
+  for (int q = 0; q < num_segments && status.ok; ++q) {
+    const int segment_start = tr.node_breakpoint(q);
+    const int segment_end = q + 1 < num_segments ? tr.node_breakpoint(q + 1) : last_breakpoint;
+    if (nominal != nullptr && !plan.integrates(q)) {
+      take_nominal_segment(q, *nominal, next_sample);
+      breakpoints_reached_ = segment_end + 1;
+      continue;
     }
-    const std::span<const double> outputs(unique_s_.data() + next_sample,
-                                          last_sample - next_sample);
-    std::size_t cursor = next_sample;
-    auto observer = [&](double, const Vector<T>& y) {
-      unique_states_.col(static_cast<Eigen::Index>(cursor++)) = y;
-    };
-    auto segment_rhs = [this, k](double s, const Vector<T>& y, Vector<T>& dy) {
-      rhs(static_cast<int>(k), s, y, dy);
-    };
-    ode::IntegrationStatus result;
-    if (replay != nullptr) {
-      std::size_t replay_end = replay_index;
-      while (replay_end < replay->size() && (*replay)[replay_end] < end) {
-        ++replay_end;
+    int first_breakpoint = segment_start;
+    if (q == 0 && nominal != nullptr && plan.first_breakpoint > 0) {
+      // Before the start the trajectory is the nominal one: its values, zero derivatives.
+      first_breakpoint = plan.first_breakpoint;
+      const double start = breakpoints[static_cast<std::size_t>(first_breakpoint)];
+      for (int k = 0; k <= first_breakpoint; ++k) {
+        breakpoint_states_.col(k) = nominal->breakpoint_states_.col(k).template cast<T>();
       }
-      // Always checked: reading past the replay would be undefined behaviour.
-      if (!(replay_end < replay->size() && (*replay)[replay_end] == end)) {
-        throw InternalError(
-            fmt::format("internal error: the replayed step sequence does not end on breakpoint "
-                        "{} (s = {})",
-                        k + 1,
-                        end));
+      while (next_sample < unique_s_.size() && unique_s_[next_sample] <= start) {
+        unique_states_.col(static_cast<Eigen::Index>(next_sample)) =
+            nominal->unique_states_.col(static_cast<Eigen::Index>(next_sample)).template cast<T>();
+        ++next_sample;
       }
-      const std::span<const double> steps(replay->data() + replay_index,
-                                          replay_end + 1 - replay_index);
-      replay_index = replay_end + 1;
-      result = integrator_.replay_to(segment_rhs, steps, outputs, observer);
     } else {
-      result = integrator_.advance_to(segment_rhs, end, outputs, observer);
+      // Segment 0 starts from the initial state, a later one from its node state (with the
+      // accumulators at zero: the segments' integrals are summed in finish()).
+      if (q == 0) {
+        breakpoint_states_.col(0) = y0_;
+      } else {
+        breakpoint_states_.col(segment_start).setZero();
+        breakpoint_states_.col(segment_start).head(num_states_) = node_states_.col(q);
+      }
+      const double start = breakpoints[static_cast<std::size_t>(segment_start)];
+      while (next_sample < unique_s_.size() && unique_s_[next_sample] <= start) {
+        unique_states_.col(static_cast<Eigen::Index>(next_sample++)) =
+            breakpoint_states_.col(segment_start);
+      }
     }
-    next_sample = last_sample;
-    if (result != ode::IntegrationStatus::kSuccess) {
-      status = {
-          false,
-          fmt::format(
-              "integration failed at s = {:.6g}: {}", integrator_.t(), ode::to_string(result)),
-          integrator_.t()};
-      break;
+    const double start = breakpoints[static_cast<std::size_t>(first_breakpoint)];
+    integrator_.reset(start, breakpoint_states_.col(first_breakpoint));
+    breakpoints_reached_ = first_breakpoint + 1;
+    if (replay != nullptr) {
+      while (replay_index < replay->size() && (*replay)[replay_index] <= start) {
+        ++replay_index;
+      }
     }
-    breakpoint_states_.col(static_cast<Eigen::Index>(k + 1)) = integrator_.y();
+    for (auto k = static_cast<std::size_t>(first_breakpoint);
+         k < static_cast<std::size_t>(segment_end);
+         ++k) {
+      const double end = breakpoints[k + 1];
+      std::size_t last_sample = next_sample;
+      while (last_sample < unique_s_.size() && unique_s_[last_sample] <= end) {
+        ++last_sample;
+      }
+      const std::span<const double> outputs(unique_s_.data() + next_sample,
+                                            last_sample - next_sample);
+      std::size_t cursor = next_sample;
+      auto observer = [&](double, const Vector<T>& y) {
+        unique_states_.col(static_cast<Eigen::Index>(cursor++)) = y;
+      };
+      auto segment_rhs = [this, k](double s, const Vector<T>& y, Vector<T>& dy) {
+        rhs(static_cast<int>(k), s, y, dy);
+      };
+      ode::IntegrationStatus result;
+      if (replay != nullptr) {
+        std::size_t replay_end = replay_index;
+        while (replay_end < replay->size() && (*replay)[replay_end] < end) {
+          ++replay_end;
+        }
+        // Always checked: reading past the replay would be undefined behaviour.
+        if (!(replay_end < replay->size() && (*replay)[replay_end] == end)) {
+          throw InternalError(
+              fmt::format("internal error: the replayed step sequence does not end on breakpoint "
+                          "{} (s = {})",
+                          k + 1,
+                          end));
+        }
+        const std::span<const double> steps(replay->data() + replay_index,
+                                            replay_end + 1 - replay_index);
+        replay_index = replay_end + 1;
+        result = integrator_.replay_to(segment_rhs, steps, outputs, observer);
+      } else {
+        result = integrator_.advance_to(segment_rhs, end, outputs, observer);
+      }
+      next_sample = last_sample;
+      if (result != ode::IntegrationStatus::kSuccess) {
+        status = {
+            false,
+            fmt::format(
+                "integration failed at s = {:.6g}: {}", integrator_.t(), ode::to_string(result)),
+            integrator_.t()};
+        break;
+      }
+      breakpoint_states_.col(static_cast<Eigen::Index>(k + 1)) = integrator_.y();
+      breakpoints_reached_ = static_cast<int>(k) + 2;
+    }
+    segment_ends_.col(q) = integrator_.y();
+    recorded_.insert(
+        recorded_.end(), integrator_.recorded_steps().begin(), integrator_.recorded_steps().end());
+    rhs_evaluations_ += integrator_.stats().num_rhs_evaluations;
   }
-  rhs_evaluations_ += integrator_.stats().num_rhs_evaluations;
   return status;
 }
 
 template <class T>
 SimulationStatus Simulator<T>::finish(const std::vector<double>& extra_samples) {
   const auto& tr = *transcription_;
-  y_ = breakpoint_states_.col(breakpoint_states_.cols() - 1);
+  // The final state is the last segment's end; the integrals add up over the segments.
+  y_ = segment_ends_.col(segment_ends_.cols() - 1);
+  for (Eigen::Index i = num_states_; i < num_augmented_ && segment_ends_.cols() > 1; ++i) {
+    T total = segment_ends_(i, 0);
+    for (Eigen::Index q = 1; q < segment_ends_.cols(); ++q) {
+      total += segment_ends_(i, q);
+    }
+    y_[i] = total;
+  }
   evaluate_outputs();
   if (!finite(objective_)) {
     return {false, "the objective is not finite", 1.0};
@@ -465,6 +553,9 @@ void Simulator<T>::evaluate_outputs() {
         break;
       case RawKind::kIntegral:
         value = y_[tr.integral_state(raw.source)];
+        break;
+      case RawKind::kContinuity:
+        value = segment_ends_(raw.source, raw.sample - 1) - node_states_(raw.source, raw.sample);
         break;
     }
   }

@@ -25,6 +25,18 @@ struct SimulationStatus {
   double t_reached = 0.0;  ///< normalized time reached
 };
 
+/// Which parts of a derivative run are integrated; the rest is taken from the nominal run.
+struct RunPlan {
+  /// Single shooting: the trajectory before this breakpoint is the nominal one.
+  int first_breakpoint = 0;
+  /// Multiple shooting: segment q is integrated when segments[q] is nonzero (empty: all).
+  std::vector<char> segments{};
+  /// True when segment q is integrated.
+  bool integrates(int q) const {
+    return segments.empty() || segments[static_cast<std::size_t>(q)] != 0;
+  }
+};
+
 /// Simulates the problem of a Transcription for scalar T (double or GradientDual).
 template <class T>
 class Simulator;
@@ -46,12 +58,20 @@ class Simulator {
 
   /// A derivative run: replays the nominal run's steps at x, which differs from the
   /// nominal point only in variables that do not influence the trajectory before
-  /// breakpoint first_breakpoint. Up to there the nominal trajectory is taken as it is
-  /// (its values, zero derivatives), which is exact and saves the integration.
+  /// breakpoint plan.first_breakpoint nor outside the segments the plan integrates. There
+  /// the nominal trajectory is taken as it is (its values, zero derivatives), which is
+  /// exact and saves the integration.
   SimulationStatus run_from(const Vector<T>& x,
                             const std::vector<double>& replay,
-                            int first_breakpoint,
+                            const RunPlan& plan,
                             const Simulator<double>& nominal);
+
+  /// Integrates at x from the initial state through every node as single shooting does
+  /// (the node states of x are not used): the default guess of multiple shooting's node
+  /// states. Fills breakpoint_states() up to breakpoints_reached().
+  SimulationStatus propagate(const Vector<T>& x);
+  /// Breakpoints whose states the last run computed (all, after a successful run).
+  int breakpoints_reached() const { return breakpoints_reached_; }
 
   /// Augmented states of the last run at its breakpoints (column k: breakpoint k) and at
   /// its merged sample times (for run_from).
@@ -69,7 +89,7 @@ class Simulator {
   /// The NLP constraint vector c (equalities first, then inequalities >= 0).
   void constraints(Vector<T>& c) const;
   /// Accepted step end times of the last adaptive run.
-  const std::vector<double>& recorded_steps() const { return integrator_.recorded_steps(); }
+  const std::vector<double>& recorded_steps() const { return recorded_; }
   /// Right-hand-side evaluations of all runs so far.
   long rhs_evaluations() const { return rhs_evaluations_; }
 
@@ -95,8 +115,10 @@ class Simulator {
   void unpack(const Vector<T>& x);
   void plan_samples(const std::vector<double>& extra_samples);
   SimulationStatus integrate(const std::vector<double>* replay,
-                             int first_breakpoint,
-                             const Simulator<double>* nominal);
+                             const RunPlan& plan,
+                             const Simulator<double>* nominal,
+                             int num_segments);
+  void take_nominal_segment(int q, const Simulator<double>& nominal, std::size_t& next_sample);
   SimulationStatus finish(const std::vector<double>& extra_samples);
   SimulationStatus check_events() const;
   // Throws the InvalidArgument for a resized dz or an entry the dynamics did not write.
@@ -117,6 +139,10 @@ class Simulator {
   T h_{1.0};
   Vector<T> y0_;
   Vector<T> y_;
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> node_states_;   // z at node q (column q)
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> segment_ends_;  // augmented, per segment
+  std::vector<double> recorded_;  // accepted step ends of the last run, all segments
+  int breakpoints_reached_ = 0;
   std::vector<T> event_s_;      // normalized event times
   std::vector<T> event_times_;  // absolute event times
   std::vector<ModelVector<T>> event_states_;

@@ -8,19 +8,9 @@
 #include <cmath>
 #include <string>
 
-#include "validation.hpp"
+#include "state_guess.hpp"
 
 namespace tomp::ocp::detail {
-
-std::vector<double> uniform_points(int count) {
-  std::vector<double> points(static_cast<std::size_t>(count));
-  for (int j = 0; j < count; ++j) {
-    // j / (count - 1) is correctly rounded, so equal fractions of different grids coincide.
-    points[static_cast<std::size_t>(j)] =
-        count == 1 ? 0.0 : static_cast<double>(j) / static_cast<double>(count - 1);
-  }
-  return points;
-}
 
 namespace {
 
@@ -39,43 +29,39 @@ int sample_index(const std::vector<double>& samples, double s) {
   return static_cast<int>(it - samples.begin());
 }
 
-/// Throws InvalidArgument for extra communication points of an unknown constraint or
-/// outside [0, 1].
-void check_extra_points(const Problem& problem, const SolveOptions& options) {
-  std::vector<std::string> errors;
-  for (const auto& extra : options.extra_communication_points) {
-    bool known = false;
-    for (const auto& path : problem.path_constraints()) {
-      known =
-          known || (path.name == extra.constraint && path.options.method == PathMethod::kPointwise);
-    }
-    for (const auto& state : problem.states()) {
-      known = known || (state.name + " bounds" == extra.constraint &&
-                        (std::isfinite(state.options.lower) || std::isfinite(state.options.upper)));
-    }
-    if (!known) {
-      errors.push_back(fmt::format(
-          "extra_communication_points: '{}' is neither a pointwise path constraint nor the bounds "
-          "of a bounded state",
-          extra.constraint));
-    }
-    for (const double s : extra.points) {
-      if (!(s >= 0.0 && s <= 1.0)) {
-        errors.push_back(fmt::format(
-            "extra_communication_points: point {} of '{}' is outside [0, 1]", s, extra.constraint));
-      }
-    }
-  }
-  throw_if_any("invalid solve options", errors);
+int breakpoint_index(const std::vector<double>& breakpoints, double s) {
+  return static_cast<int>(std::lower_bound(breakpoints.begin(), breakpoints.end(), s) -
+                          breakpoints.begin());
 }
 
 }  // namespace
 
-Transcription::Transcription(const Problem& problem, const SolveOptions& options)
-    : problem_(&problem) {
-  problem.validate();
+std::vector<double> shooting_nodes(const Problem& problem, const SolveOptions& options) {
+  std::vector<double> nodes;
+  if (options.transcription != TranscriptionMethod::kMultiple) {
+    return nodes;
+  }
+  if (options.shooting_segments > 0) {
+    for (int q = 1; q < options.shooting_segments; ++q) {
+      nodes.push_back(static_cast<double>(q) / static_cast<double>(options.shooting_segments));
+    }
+    return nodes;
+  }
+  for (const auto& control : problem.controls()) {
+    const auto knots = control.grid.knots();
+    nodes.insert(nodes.end(), knots.begin(), knots.end());
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  std::erase_if(nodes, [](double s) { return !(s > 0.0 && s < 1.0); });
+  return nodes;
+}
 
-  // NLP variables: control values, parameters, free initial states.
+Transcription::Transcription(const Problem& problem, const SolveOptions& options)
+    : problem_(&problem),
+      method_(options.transcription),
+      discretization_((problem.validate(), problem), options, shooting_nodes(problem, options)) {
+  // NLP variables: control values, parameters, free initial states (then node states).
   const auto& controls = problem.controls();
   for (const auto& control : controls) {
     const auto& opt = control.options;
@@ -104,7 +90,8 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
                  opt.guess,
                  variable_scale(opt.scale, opt.lower, opt.upper));
   }
-  for (const auto& state : problem.states()) {
+  const auto& states = problem.states();
+  for (const auto& state : states) {
     const auto& opt = state.options;
     if (opt.initial) {
       initial_variable_.push_back(-1);
@@ -118,94 +105,31 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
                  opt.initial_guess,
                  1.0);
   }
+  // Multiple shooting: the states at the nodes, bounded by the state bounds; their guesses
+  // are filled in below (guess_node_states), once the layout is complete.
+  const auto node_times = shooting_nodes(problem, options);
+  node_offset_ = static_cast<int>(scale_list_.size());
+  node_breakpoints_ = {0};
+  for (std::size_t q = 0; q < node_times.size(); ++q) {
+    node_breakpoints_.push_back(breakpoint_index(breakpoints(), node_times[q]));
+    for (const auto& state : states) {
+      names_.push_back(fmt::format("{}@{}", state.name, q + 1));
+      lower_list_.push_back(state.options.lower);
+      upper_list_.push_back(state.options.upper);
+      guess_list_.push_back(0.0);
+      scale_list_.push_back(1.0);
+    }
+  }
   const auto n = static_cast<Eigen::Index>(scale_list_.size());
   scale_ = Eigen::Map<const Eigen::VectorXd>(scale_list_.data(), n);
   lower_ = Eigen::Map<const Eigen::VectorXd>(lower_list_.data(), n).cwiseQuotient(scale_);
   upper_ = Eigen::Map<const Eigen::VectorXd>(upper_list_.data(), n).cwiseQuotient(scale_);
   guess_ = Eigen::Map<const Eigen::VectorXd>(guess_list_.data(), n).cwiseQuotient(scale_);
-
-  // Breakpoints: the union of all control knots; each segment lies in one interval of
-  // every control.
-  breakpoints_ = {0.0, 1.0};
-  for (const auto& control : controls) {
-    const auto knots = control.grid.knots();
-    breakpoints_.insert(breakpoints_.end(), knots.begin(), knots.end());
-  }
-  std::sort(breakpoints_.begin(), breakpoints_.end());
-  breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
-  first_influence_.assign(static_cast<std::size_t>(n), 0);
-  for (std::size_t c = 0; c < controls.size(); ++c) {
-    const auto order = controls[c].options.order;
-    if (order == control::Interpolation::kCubic) {
-      continue;  // a spline knot value moves the whole spline
-    }
-    for (int k = 0; k < control_counts_[c]; ++k) {
-      const int knot = order == control::Interpolation::kConstant ? k : std::max(k - 1, 0);
-      const double s = controls[c].grid.knot(knot);
-      first_influence_[static_cast<std::size_t>(control_offsets_[c] + k)] = static_cast<int>(
-          std::lower_bound(breakpoints_.begin(), breakpoints_.end(), s) - breakpoints_.begin());
-    }
-  }
-  for (std::size_t k = 0; k + 1 < breakpoints_.size(); ++k) {
-    const double middle = 0.5 * (breakpoints_[k] + breakpoints_[k + 1]);
-    std::vector<int> intervals;
-    for (const auto& control : controls) {
-      intervals.push_back(control.grid.interval(middle));
-    }
-    segment_intervals_.push_back(std::move(intervals));
-  }
-
-  // Augmented states: Lagrange accumulator, integral path constraint accumulators.
-  const auto& paths = problem.path_constraints();
-  num_augmented_ = static_cast<int>(problem.states().size());
-  if (problem.lagrange_cost()) {
-    lagrange_state_ = num_augmented_++;
-  }
-  for (const auto& path : paths) {
-    integral_state_.push_back(path.options.method == PathMethod::kIntegral ? num_augmented_++ : -1);
-  }
-
-  // Fixed sample times: the communication grids of the pointwise path constraints and of
-  // the bounded states, each with its extra points.
-  const auto& states = problem.states();
-  auto extra_points = [&](const std::string& name) {
-    std::vector<double> points;
-    for (const auto& extra : options.extra_communication_points) {
-      if (extra.constraint == name) {
-        points.insert(points.end(), extra.points.begin(), extra.points.end());
-      }
-    }
-    return points;
-  };
-  auto grid_of = [&](int points, const std::string& name) {
-    auto grid = uniform_points(points > 0 ? points : options.communication_points);
-    const auto extra = extra_points(name);
-    grid.insert(grid.end(), extra.begin(), extra.end());
-    std::sort(grid.begin(), grid.end());
-    // An extra point within rounding of a grid point (e.g. computed back from a time) would
-    // add a second, almost identical row: a degenerate constraint for the NLP.
-    grid.erase(
-        std::unique(grid.begin(), grid.end(), [](double l, double r) { return r - l <= 1e-12; }),
-        grid.end());
-    return grid;
-  };
-  check_extra_points(problem, options);
-  std::vector<std::vector<double>> path_grids, state_grids;
-  for (const auto& path : paths) {
-    path_grids.push_back(path.options.method == PathMethod::kPointwise
-                             ? grid_of(path.options.points, path.name)
-                             : std::vector<double>{});
-    samples_.insert(samples_.end(), path_grids.back().begin(), path_grids.back().end());
-  }
-  for (const auto& state : states) {
-    const bool bounded = std::isfinite(state.options.lower) || std::isfinite(state.options.upper);
-    state_grids.push_back(bounded ? grid_of(0, state.name + " bounds") : std::vector<double>{});
-    samples_.insert(samples_.end(), state_grids.back().begin(), state_grids.back().end());
-  }
-  std::sort(samples_.begin(), samples_.end());
-  samples_.erase(std::unique(samples_.begin(), samples_.end()), samples_.end());
+  set_influence(node_times);
 
   // Raw constraints and rows, in a fixed order.
+  const auto& paths = problem.path_constraints();
+  const auto& samples = this->samples();
   const auto& boundary = problem.boundary_constraints();
   for (std::size_t b = 0; b < boundary.size(); ++b) {
     raw_.push_back({RawKind::kBoundary, static_cast<int>(b), -1, boundary[b].name});
@@ -227,10 +151,10 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
                {.upper = options.integral_tolerance, .scale = path.options.scale});
       continue;
     }
-    for (const double s : path_grids[p]) {
+    for (const double s : discretization_.path_grid(static_cast<int>(p))) {
       raw_.push_back({RawKind::kPathPoint,
                       static_cast<int>(p),
-                      sample_index(samples_, s),
+                      sample_index(samples, s),
                       fmt::format("{} at s={:.4g}", path.name, s)});
       add_rows(static_cast<int>(raw_.size()) - 1, bounds);
     }
@@ -240,12 +164,24 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
     if (!std::isfinite(opt.lower) && !std::isfinite(opt.upper)) {
       continue;
     }
-    for (const double s : state_grids[i]) {
+    for (const double s : discretization_.state_grid(static_cast<int>(i))) {
       raw_.push_back({RawKind::kStateBound,
                       static_cast<int>(i),
-                      sample_index(samples_, s),
+                      sample_index(samples, s),
                       fmt::format("{} bound at s={:.4g}", states[i].name, s)});
       add_rows(static_cast<int>(raw_.size()) - 1, {.lower = opt.lower, .upper = opt.upper});
+    }
+  }
+  // Continuity of multiple shooting: the end of segment q-1 meets node q, state by state.
+  for (int q = 1; q < num_nodes(); ++q) {
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      raw_.push_back({RawKind::kContinuity,
+                      static_cast<int>(i),
+                      q,
+                      fmt::format("{} continuity at s={:.4g}",
+                                  states[i].name,
+                                  breakpoints()[static_cast<std::size_t>(node_breakpoint(q))])});
+      add_rows(static_cast<int>(raw_.size()) - 1, {.equals = 0.0});
     }
   }
   // Row names follow the NLP order: equalities first.
@@ -256,6 +192,85 @@ Transcription::Transcription(const Problem& problem, const SolveOptions& options
   row_raw_.insert(row_raw_.end(), inequality_raw.begin(), inequality_raw.end());
   // Before any workspace of the NLP's size exists (issue 12: 5000 knots silently took 3 GB).
   check_size(estimate_size(*this), options.max_memory_mb);
+  if (num_nodes() > 1) {
+    guess_node_states(options);
+  }
+}
+
+void Transcription::set_influence(const std::vector<double>& node_times) {
+  const auto& controls = problem_->controls();
+  const auto& bps = breakpoints();
+  const auto n = static_cast<std::size_t>(scale_list_.size());
+  const int last_segment = num_nodes() - 1;
+  // The segment that holds breakpoint interval k.
+  auto segment_of = [&](int k) {
+    return static_cast<int>(
+               std::upper_bound(node_breakpoints_.begin(), node_breakpoints_.end(), k) -
+               node_breakpoints_.begin()) -
+           1;
+  };
+  first_influence_.assign(n, 0);
+  influence_.assign(n, SegmentRange{0, last_segment});
+  for (std::size_t c = 0; c < controls.size(); ++c) {
+    const auto order = controls[c].options.order;
+    if (order == control::Interpolation::kCubic) {
+      continue;  // a spline knot value moves the whole spline
+    }
+    const int last_knot = static_cast<int>(controls[c].grid.knots().size()) - 1;
+    for (int k = 0; k < control_counts_[c]; ++k) {
+      const auto j = static_cast<std::size_t>(control_offsets_[c] + k);
+      const int knot = order == control::Interpolation::kConstant ? k : std::max(k - 1, 0);
+      first_influence_[j] = breakpoint_index(bps, controls[c].grid.knot(knot));
+      if (num_nodes() > 1) {
+        // The value acts up to the knot after it (constant: its interval; linear: the hat).
+        const int end_knot = std::min(k + 1, last_knot);
+        const int end = breakpoint_index(bps, controls[c].grid.knot(end_knot));
+        influence_[j] = {segment_of(first_influence_[j]), segment_of(std::max(end - 1, 0))};
+      }
+    }
+  }
+  if (num_nodes() == 1) {
+    return;
+  }
+  const auto num_states = static_cast<int>(problem_->states().size());
+  for (int i = 0; i < num_states; ++i) {
+    if (initial_variable_[static_cast<std::size_t>(i)] >= 0) {
+      influence_[static_cast<std::size_t>(initial_variable_[static_cast<std::size_t>(i)])] = {0, 0};
+    }
+  }
+  for (std::size_t q = 1; q <= node_times.size(); ++q) {
+    for (int i = 0; i < num_states; ++i) {
+      const auto j = static_cast<std::size_t>(node_variable(static_cast<int>(q), i));
+      first_influence_[j] = node_breakpoint(static_cast<int>(q));
+      influence_[j] = {static_cast<int>(q), static_cast<int>(q)};
+    }
+  }
+}
+
+void Transcription::guess_node_states(const SolveOptions& options) {
+  const Eigen::MatrixXd guesses = node_state_guesses(*this, options);
+  const auto& states = problem_->states();
+  for (int q = 1; q < num_nodes(); ++q) {
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const int j = node_variable(q, static_cast<int>(i));
+      const double value = guesses(static_cast<Eigen::Index>(i), q);
+      const double start = std::clamp(value,
+                                      lower_list_[static_cast<std::size_t>(j)],
+                                      upper_list_[static_cast<std::size_t>(j)]);
+      if (start != value && states[i].guess) {
+        warnings_.push_back(fmt::format(
+            "state '{}': guess {} at node {} lies outside its bounds [{}, {}]; the solve starts "
+            "from {}",
+            states[i].name,
+            value,
+            q,
+            states[i].options.lower,
+            states[i].options.upper,
+            start));
+      }
+      guess_[j] = start / scale_[j];
+    }
+  }
 }
 
 void Transcription::add_variable(std::string name,

@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: Apache-2.0
 // The transcription of a Problem into an NLP: the layout of the NLP vector
-// x = [control values | parameters | free initial states] with its scaling, bounds and
-// guess; the integration breakpoints (the union of the control knots) and the sample
-// grids; and the list of constraint rows (equalities first) built from the raw constraint
-// functions the simulator evaluates.
+// x = [control values | parameters | free initial states | node states] with its scaling,
+// bounds and guess, and the list of constraint rows (equalities first) built from the raw
+// constraint functions the simulator evaluates. Single shooting (the paper's) has one
+// shooting segment and no node states; multiple shooting cuts the horizon at nodes (a
+// subset of the breakpoints), makes the states at the nodes NLP variables and adds one
+// continuity row per node and state. The breakpoints, samples and augmented states are the
+// shared Discretization.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "discretization.hpp"
 #include "tomp/ocp/options.hpp"
 #include "tomp/ocp/problem.hpp"
 #include "tomp/ocp/size_estimate.hpp"
@@ -23,13 +27,14 @@ enum class RawKind {
   kPathPoint,   ///< a pointwise path constraint at one communication point
   kStateBound,  ///< a bounded state at one communication point
   kIntegral,    ///< the integrated squared violation of an integral path constraint
+  kContinuity,  ///< multiple shooting: z_i at the end of segment q-1 minus node state q
 };
 
 /// One raw constraint value the simulator computes.
 struct RawConstraint {
   RawKind kind;
   int source = 0;    ///< boundary, state or path constraint index
-  int sample = -1;   ///< index into the fixed samples (path points, state bounds)
+  int sample = -1;   ///< index into the fixed samples (path points, state bounds); node q
   std::string name;  ///< for messages, e.g. "path[0] at t=0.35"
 };
 
@@ -41,12 +46,21 @@ struct ConstraintRow {
   double scale = 1.0;
 };
 
+/// The shooting segments an NLP variable acts on (inclusive): outside them the trajectory
+/// does not depend on it (multiple shooting's sparsity; single shooting has segment 0 only).
+struct SegmentRange {
+  int first = 0;
+  int last = 0;
+};
+
 /// The NLP layout of a problem, fixed for one solve.
 class Transcription {
  public:
   Transcription(const Problem& problem, const SolveOptions& options);
 
   const Problem& problem() const { return *problem_; }
+  TranscriptionMethod method() const { return method_; }
+  const Discretization& discretization() const { return discretization_; }
 
   int num_variables() const { return static_cast<int>(scale_.size()); }
   int num_equalities() const { return static_cast<int>(equality_rows_.size()); }
@@ -60,28 +74,48 @@ class Transcription {
   /// NLP index of state i's free initial value, or -1 when it is fixed.
   int initial_state_variable(int i) const { return initial_variable_[static_cast<std::size_t>(i)]; }
 
+  /// Shooting segments (1 for single shooting); segment q starts at node q.
+  int num_nodes() const { return static_cast<int>(node_breakpoints_.size()); }
+  /// The breakpoint index where node q (segment q) starts; node 0 is breakpoint 0.
+  int node_breakpoint(int q) const { return node_breakpoints_[static_cast<std::size_t>(q)]; }
+  /// The breakpoint index where segment q ends.
+  int node_end_breakpoint(int q) const {
+    return q + 1 < num_nodes() ? node_breakpoint(q + 1)
+                               : static_cast<int>(breakpoints().size()) - 1;
+  }
+  /// NLP index of state i at node q: for q = 0 the free initial value (-1 when fixed), for
+  /// q >= 1 (multiple shooting) always a variable.
+  int node_variable(int q, int i) const {
+    return q == 0 ? initial_state_variable(i)
+                  : node_offset_ + (q - 1) * static_cast<int>(problem_->states().size()) + i;
+  }
+  /// The shooting segments NLP variable j acts on.
+  const SegmentRange& influence(int j) const { return influence_[static_cast<std::size_t>(j)]; }
+
   /// Physical value = scale * NLP value (per variable).
   const Eigen::VectorXd& scale() const { return scale_; }
   /// Bounds and guess in NLP (scaled) units.
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   const Eigen::VectorXd& guess() const { return guess_; }
-  /// Readable name of NLP variable j, e.g. "theta[3]", "tb", "w(a)".
+  /// Readable name of NLP variable j, e.g. "theta[3]", "tb", "w(a)", "x@3".
   const std::string& variable_name(int j) const { return names_[static_cast<std::size_t>(j)]; }
 
   /// The first breakpoint from which NLP variable j influences the trajectory: a knot
   /// value of a piecewise-constant or linear control acts only from the knot before it on;
-  /// cubic-spline knot values, parameters and initial states act from the start (0).
+  /// cubic-spline knot values, parameters and initial states act from the start (0); a node
+  /// state from its node.
   int first_influence(int j) const { return first_influence_[static_cast<std::size_t>(j)]; }
 
-  /// Integration breakpoints in normalized time: 0, the interior knots of every control, 1.
-  const std::vector<double>& breakpoints() const { return breakpoints_; }
-  /// For segment k (between breakpoints k and k+1) the interval index of each control.
+  /// The discretization's breakpoints, intervals, samples and augmented states.
+  const std::vector<double>& breakpoints() const { return discretization_.breakpoints(); }
   const std::vector<int>& segment_intervals(int k) const {
-    return segment_intervals_[static_cast<std::size_t>(k)];
+    return discretization_.segment_intervals(k);
   }
-  /// The fixed sample times (normalized) of the constraints, ascending and unique.
-  const std::vector<double>& samples() const { return samples_; }
+  const std::vector<double>& samples() const { return discretization_.samples(); }
+  int num_augmented_states() const { return discretization_.num_augmented_states(); }
+  int lagrange_state() const { return discretization_.lagrange_state(); }
+  int integral_state(int p) const { return discretization_.integral_state(p); }
 
   /// The raw constraint values in the simulator's order, and the rows built from them.
   const std::vector<RawConstraint>& raw_constraints() const { return raw_; }
@@ -89,14 +123,6 @@ class Transcription {
   const std::vector<ConstraintRow>& inequality_rows() const { return inequality_rows_; }
   /// Readable name of NLP constraint row r (equalities first).
   std::string row_name(int r) const;
-
-  /// Number of states of the integrated system: z, then the Lagrange cost accumulator (if
-  /// any), then one accumulator per integral path constraint.
-  int num_augmented_states() const { return num_augmented_; }
-  /// Index of the Lagrange accumulator, or -1.
-  int lagrange_state() const { return lagrange_state_; }
-  /// Index of the accumulator of path constraint p (kIntegral), or -1.
-  int integral_state(int p) const { return integral_state_[static_cast<std::size_t>(p)]; }
 
   /// One message per guess that lay outside its bounds and was moved onto them.
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -113,29 +139,32 @@ class Transcription {
                     double guess,
                     double scale);
   void add_rows(int raw, const ConstraintBounds& bounds);
+  void set_influence(const std::vector<double>& node_times);
+  void guess_node_states(const SolveOptions& options);
 
   const Problem* problem_;
+  TranscriptionMethod method_;
+  Discretization discretization_;
   std::vector<int> control_offsets_, control_counts_;
   int parameter_offset_ = 0;
   std::vector<int> initial_variable_;
+  int node_offset_ = 0;
+  std::vector<int> node_breakpoints_;
   std::vector<double> lower_list_, upper_list_, guess_list_, scale_list_;
   Eigen::VectorXd scale_, lower_, upper_, guess_;
   std::vector<std::string> names_;
-  std::vector<double> breakpoints_;
   std::vector<int> first_influence_;
-  std::vector<std::vector<int>> segment_intervals_;
-  std::vector<double> samples_;
+  std::vector<SegmentRange> influence_;
   std::vector<RawConstraint> raw_;
   std::vector<ConstraintRow> equality_rows_, inequality_rows_;
   std::vector<int> row_raw_;  // raw index of each row, equalities first
-  int num_augmented_ = 0;
-  int lagrange_state_ = -1;
-  std::vector<int> integral_state_;
   std::vector<std::string> warnings_;
 };
 
-/// Equally spaced points on [0, 1].
-std::vector<double> uniform_points(int count);
+/// The node times (normalized, interior) of multiple shooting for these options: the
+/// interior control knots, or options.shooting_segments equal segments; empty for single
+/// shooting.
+std::vector<double> shooting_nodes(const Problem& problem, const SolveOptions& options);
 
 /// The NLP sizes of `tr` and SLSQP's workspace estimate for them (size_estimate.cpp).
 SizeEstimate estimate_size(const Transcription& tr);

@@ -37,6 +37,26 @@ const char* to_string(GradientMethod method);
 /// another name.
 GradientMethod parse_gradient_method(std::string_view name);
 
+/// How the optimal-control problem becomes an NLP.
+enum class TranscriptionMethod {
+  /// Single shooting (Kraft 1994): the NLP variables are the control knot values, the
+  /// parameters and the free initial states; one integration over [a, b].
+  kSingle,
+  /// Multiple shooting: the horizon is cut into segments at nodes; the states at the nodes
+  /// are NLP variables too (bounded by the state bounds), each segment is integrated from
+  /// its node state, and continuity conditions (equalities) join the segments. Better
+  /// conditioned for unstable or long trajectories, and the states can be guessed
+  /// (Problem::set_state_guess).
+  kMultiple,
+};
+
+/// The name of a transcription ("single", "multiple").
+const char* to_string(TranscriptionMethod method);
+
+/// The transcription named `name` (a name to_string gives); throws InvalidArgument for
+/// another name.
+TranscriptionMethod parse_transcription_method(std::string_view name);
+
 /// Communication points added to one constraint's grid (SolveOptions::extra_communication_points).
 struct ExtraCommunicationPoints {
   /// A path constraint's name, or "<state> bounds" for the bounds of a state — the names of
@@ -69,13 +89,19 @@ struct SolveOptions {
   double rk4_step = 1e-3;
   /// Maximum integrator steps per simulation.
   long max_ode_steps = 200000;
+  /// Single (the default) or multiple shooting; see TranscriptionMethod.
+  TranscriptionMethod transcription = TranscriptionMethod::kSingle;
+  /// Multiple shooting's segments: 0 (the default) cuts the horizon at every control knot
+  /// (the union of the control grids); N >= 1 gives N equal segments in normalized time
+  /// (their nodes become integration breakpoints). Ignored by single shooting.
+  int shooting_segments = 0;
   /// Gradient method; see GradientMethod.
   GradientMethod gradients = GradientMethod::kAutomatic;
-  /// Threads for finite-difference gradients (independent perturbations in parallel;
-  /// results are identical to the serial run). 1: serial; at most kMaxThreads. No more
-  /// threads are started than there are NLP variables, and when the system refuses a
-  /// thread its share runs on the calling thread. User functions must then be safe to call
-  /// concurrently. An exception thrown by a user function on a worker thread is caught
+  /// Threads for the gradients (independent finite-difference perturbations, or chunks of
+  /// exact dual directions, in parallel; results are identical to the serial run). 1: serial; at
+  /// most kMaxThreads. No more threads are started than there are NLP variables, and when the
+  /// system refuses a thread its share runs on the calling thread. User functions must then be safe
+  /// to call concurrently. An exception thrown by a user function on a worker thread is caught
   /// there and rethrown from solve() on the calling thread, as in a serial run.
   int threads = 1;
   /// Upper bound of threads.

@@ -28,6 +28,7 @@
 // A Problem is a value: copy it to make variants (another grid, another start).
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -151,6 +152,10 @@ struct TimeDefinition {
 struct StateDefinition {
   std::string name;
   StateOptions options;
+  /// Multiple shooting's guess of the state as a function of time t (Problem::set_state_guess);
+  /// empty: a simulation of the control guess, else the line between the known initial and
+  /// final values. Single shooting does not use it.
+  std::function<double(double)> guess{};
 };
 /// Description of a control (kept by Problem).
 struct ControlDefinition {
@@ -269,6 +274,11 @@ class Problem {
   void set_parameter_guess(Parameter p, double value);
   /// Replaces the guess of a free initial state.
   void set_initial_guess(State s, double value);
+  /// Guesses state s as `value` at every node of multiple shooting.
+  void set_state_guess(State s, double value);
+  /// Guesses state s as guess(t) at the nodes of multiple shooting, t the node's time under
+  /// the guessed initial and final times.
+  void set_state_guess(State s, std::function<double(double)> guess);
   /// Replaces the knot grid of control c (keeping its options otherwise); the guess is
   /// reset to the options' scalar guess unless guess_values fit the new grid.
   void set_control_grid(Control c, control::KnotGrid grid);

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+// Guesses of the node states of multiple shooting (see state_guess.hpp).
+#include "state_guess.hpp"
+
+#include <cmath>
+
+#include "simulator.hpp"
+
+namespace tomp::ocp::detail {
+
+Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& options) {
+  const auto& states = tr.problem().states();
+  const auto num_states = static_cast<Eigen::Index>(states.size());
+  Eigen::MatrixXd guesses = Eigen::MatrixXd::Zero(num_states, tr.num_nodes());
+  const Eigen::VectorXd x = tr.to_physical(tr.guess());
+  Simulator<double> simulator(tr, options, options.ode_tolerance);
+  // Through the nodes, as single shooting would: valid up to where it stopped.
+  const auto status = simulator.propagate(x);
+  const int reached = simulator.breakpoints_reached();
+  const auto& breakpoints = tr.breakpoints();
+  for (int q = 1; q < tr.num_nodes(); ++q) {
+    const int k = tr.node_breakpoint(q);
+    const double s = breakpoints[static_cast<std::size_t>(k)];
+    for (Eigen::Index i = 0; i < num_states; ++i) {
+      const auto& state = states[static_cast<std::size_t>(i)];
+      const int initial_variable = tr.initial_state_variable(static_cast<int>(i));
+      const double initial = initial_variable >= 0 ? x[initial_variable] : *state.options.initial;
+      double value = initial + s * (state.options.final.value_or(initial) - initial);
+      if (state.guess) {
+        value = state.guess(simulator.time_at(s));
+      } else if (k < reached && std::isfinite(simulator.breakpoint_states()(i, k))) {
+        value = simulator.breakpoint_states()(i, k);
+      }
+      guesses(i, q) = value;
+    }
+  }
+  (void)status;  // a failed simulation still gave the breakpoints it reached
+  return guesses;
+}
+
+}  // namespace tomp::ocp::detail
