@@ -206,6 +206,24 @@ class OcpLoader final : public EventRegistry {
                  entry,
                  {"initial", "final", "lower", "upper", "guess", "initial_lower", "initial_upper"});
       ocp::StateOptions options;
+      // Extension: guess = [v0, ..., vK], the state at K + 1 equally spaced times from a to
+      // b (multiple shooting's node guesses; v0 is also a free initial value's guess).
+      std::vector<double> guess_values;
+      if (const toml::node* guess = entry.get("guess"); guess != nullptr && guess->is_array()) {
+        const toml::array& values = *guess->as_array();
+        for (std::size_t i = 0; i < values.size(); ++i) {
+          guess_values.push_back(read_number(
+              source_, names_, *values.get(i), fmt::format("{}.guess[{}]", key, i + 1)));
+        }
+        if (guess_values.size() < 2) {
+          fail(source_,
+               join_key(key, "guess"),
+               fmt::format("{} values; a list guess needs at least 2 (equally spaced from the "
+                           "initial to the final time)",
+                           guess_values.size()),
+               guess);
+        }
+      }
       options.lower = number(entry, "lower", key, -ocp::kInfinity);
       options.upper = number(entry, "upper", key, ocp::kInfinity);
       const toml::node* initial = entry.get("initial");
@@ -221,11 +239,13 @@ class OcpLoader final : public EventRegistry {
         // The bounds of the state also bound its free initial value, unless given apart.
         options.initial_lower = number(entry, "initial_lower", key, options.lower);
         options.initial_upper = number(entry, "initial_upper", key, options.upper);
-        options.initial_guess = number(entry, "guess", key, 0.0);
+        options.initial_guess =
+            guess_values.empty() ? number(entry, "guess", key, 0.0) : guess_values.front();
       } else {
         options.initial = read_number(source_, names_, *initial, join_key(key, "initial"));
         for (const char* only_free : {"guess", "initial_lower", "initial_upper"}) {
-          if (entry.get(only_free) != nullptr) {
+          if (entry.get(only_free) != nullptr &&
+              !(guess_values.size() > 1 && std::string_view(only_free) == "guess")) {
             fail(source_,
                  join_key(key, only_free),
                  "only a free initial value (initial = \"free\") takes a guess or initial bounds",
@@ -236,7 +256,10 @@ class OcpLoader final : public EventRegistry {
       if (const toml::node* final = entry.get("final")) {
         options.final = read_number(source_, names_, *final, join_key(key, "final"));
       }
-      problem_.add_state(name, options);
+      const ocp::State state = problem_.add_state(name, options);
+      if (!guess_values.empty()) {
+        problem_.set_state_guess(state, std::move(guess_values));
+      }
     }
   }
 

@@ -259,16 +259,27 @@ const std::vector<Entry>& entries() {
     add("transcription",
         Type::kString,
         "\"single\"",
-        "\"single\" shooting (\"multiple\" is not available yet)",
+        "\"single\" or \"multiple\" shooting",
         true,
         false,
-        [](const OptionValue& v, detail::OptionTargets&) {
-          if (v.text == "single") return std::string();
-          if (v.text == "multiple") {
-            return std::string(R"("multiple" is not available yet (only "single"))");
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (v.text == "single" || v.text == "multiple") {
+            o.ocp->transcription = ocp::parse_transcription_method(v.text);
+            return std::string();
           }
           return fmt::format(R"(unknown transcription "{}" (expected "single" or "multiple"))",
                              v.text);
+        });
+    add("shooting_segments",
+        Type::kInteger,
+        "0",
+        "multiple shooting's segments: 0 = one per control interval, N = N equal segments",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (auto e = in_range(v.integer, 0, kMaxGridPoints, "segments"); !e.empty()) return e;
+          o.ocp->shooting_segments = to_int(v.integer);
+          return std::string();
         });
     add("nlp_solver",
         Type::kString,

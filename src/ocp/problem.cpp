@@ -154,6 +154,19 @@ void Problem::set_state_guess(State s, std::function<double(double)> guess) {
   states_.at(static_cast<std::size_t>(s.index)).guess = std::move(guess);
 }
 
+void Problem::set_state_guess(State s, std::vector<double> values) {
+  check_handle("set_state_guess", "State", s.index, states_.size());
+  if (values.size() < 2) {
+    throw InvalidArgument(fmt::format(
+        "set_state_guess: {} values for state '{}'; give at least 2 (equally spaced from a to b)",
+        values.size(),
+        states_.at(static_cast<std::size_t>(s.index)).name));
+  }
+  auto& state = states_.at(static_cast<std::size_t>(s.index));
+  state.guess = nullptr;
+  state.guess_values = std::move(values);
+}
+
 void Problem::set_control_grid(Control c, control::KnotGrid grid) {
   check_handle("set_control_grid", "Control", c.index, controls_.size());
   auto& control = controls_.at(static_cast<std::size_t>(c.index));

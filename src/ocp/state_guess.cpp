@@ -2,11 +2,24 @@
 // Guesses of the node states of multiple shooting (see state_guess.hpp).
 #include "state_guess.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "simulator.hpp"
 
 namespace tomp::ocp::detail {
+
+namespace {
+
+/// The piecewise-linear function through values at equally spaced points of [0, 1], at s.
+double interpolate(const std::vector<double>& values, double s) {
+  const double position = s * static_cast<double>(values.size() - 1);
+  const auto left = std::min(static_cast<std::size_t>(position), values.size() - 2);
+  const double w = position - static_cast<double>(left);
+  return (1.0 - w) * values[left] + w * values[left + 1];
+}
+
+}  // namespace
 
 Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& options) {
   const auto& states = tr.problem().states();
@@ -28,6 +41,8 @@ Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& 
       double value = initial + s * (state.options.final.value_or(initial) - initial);
       if (state.guess) {
         value = state.guess(simulator.time_at(s));
+      } else if (!state.guess_values.empty()) {
+        value = interpolate(state.guess_values, s);
       } else if (k < reached && std::isfinite(simulator.breakpoint_states()(i, k))) {
         value = simulator.breakpoint_states()(i, k);
       }

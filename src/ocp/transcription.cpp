@@ -257,7 +257,7 @@ void Transcription::guess_node_states(const SolveOptions& options) {
       const double start = std::clamp(value,
                                       lower_list_[static_cast<std::size_t>(j)],
                                       upper_list_[static_cast<std::size_t>(j)]);
-      if (start != value && states[i].guess) {
+      if (start != value && (states[i].guess || !states[i].guess_values.empty())) {
         warnings_.push_back(fmt::format(
             "state '{}': guess {} at node {} lies outside its bounds [{}, {}]; the solve starts "
             "from {}",

@@ -1025,7 +1025,7 @@ starts = 4
       R"msg(t.toml: options.starts: not available yet (multistart is a later feature; only 1 is accepted))msg");
 }
 
-TEST(LoaderErrors, MultipleShootingNotAvailable) {
+TEST(LoaderErrors, UnknownTranscription) {
   EXPECT_EQ(
       error_of(R"toml([time]
 final = 1.0
@@ -1040,9 +1040,25 @@ x = "u"
 [objective]
 lagrange = "u^2"
 [options]
-transcription = "multiple"
+transcription = "collocation"
 )toml"),
-      R"msg(t.toml: options.transcription: "multiple" is not available yet (only "single"))msg");
+      R"msg(t.toml: options.transcription: unknown transcription "collocation" (expected "single" or "multiple"))msg");
+}
+
+TEST(LoaderErrors, StateGuessListTooShort) {
+  EXPECT_EQ(
+      error_of(R"toml([time]
+final = 1.0
+[states]
+x = { initial = 0.0, guess = [1.0] }
+[controls]
+u = { }
+[dynamics]
+x = "u"
+[objective]
+lagrange = "u^2"
+)toml"),
+      R"msg(t.toml: states.x.guess: 1 values; a list guess needs at least 2 (equally spaced from the initial to the final time))msg");
 }
 
 TEST(LoaderErrors, IpoptNotAvailable) {

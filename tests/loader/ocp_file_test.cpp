@@ -290,7 +290,8 @@ kkt_tolerance = 1e-5
 feasibility_tolerance = 1e-7
 threads = 2
 starts = 1
-transcription = "single"
+transcription = "multiple"
+shooting_segments = 12
 nlp_solver = "slsqp"
 rk4_step = 0.01
 max_ode_steps = 1000
@@ -318,11 +319,13 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.check_refinement, 5);
   EXPECT_TRUE(o.check_derivatives);
   EXPECT_EQ(o.max_memory_mb, 4096.5);
+  EXPECT_EQ(o.transcription, tomp::ocp::TranscriptionMethod::kMultiple);
+  EXPECT_EQ(o.shooting_segments, 12);
   EXPECT_NO_THROW(o.validate());
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 20);
+  EXPECT_EQ(ocp_options, 21);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {

@@ -72,3 +72,60 @@ TEST(MultipleShooting, EqualSegmentsBetweenTheKnots) {
 }
 
 }  // namespace
+
+namespace {
+
+struct FileResult {
+  Solution solution;
+  double reference = 0.0;
+  double tolerance = 0.0;
+};
+
+FileResult solve_file(const fs::path& path, const char* transcription) {
+  const auto loaded = tomp::loader::load_problem_file(
+      path, std::vector<tomp::loader::Override>{{"transcription", transcription}});
+  const auto& ocp = std::get<tomp::loader::OcpFile>(loaded.content);
+  return {tomp::ocp::solve(ocp.problem, ocp.options),
+          loaded.reference->objective,
+          loaded.reference->tolerance};
+}
+
+class MultipleShootingFile : public testing::TestWithParam<const char*> {};
+
+TEST_P(MultipleShootingFile, ReachesTheReferenceLikeSingleShooting) {
+  const fs::path path = fs::path(TOMP_SOURCE_DIR) / "tests/data" / GetParam();
+  const FileResult single = solve_file(path, "single");
+  const FileResult shot = solve_file(path, "multiple");
+  std::printf("%s: single %s %d it %.1f ms obj %.8g | multiple %s %d it %.1f ms obj %.8g\n",
+              GetParam(),
+              tomp::ocp::to_string(single.solution.status),
+              single.solution.iterations,
+              1e3 * single.solution.solve_seconds,
+              single.solution.objective,
+              tomp::ocp::to_string(shot.solution.status),
+              shot.solution.iterations,
+              1e3 * shot.solution.solve_seconds,
+              shot.solution.objective);
+  ASSERT_TRUE(shot.solution.converged()) << shot.solution.message;
+  EXPECT_NEAR(shot.solution.objective, shot.reference, shot.tolerance);
+  EXPECT_LT(shot.solution.max_constraint_violation, 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(TestData,
+                         MultipleShootingFile,
+                         testing::Values("S1-bryson-denham.toml",
+                                         "S2-brachistochrone-free-tf.toml",
+                                         "S3-double-integrator-rest-to-rest.toml",
+                                         "S4-zermelo-uniform-current.toml",
+                                         "S5-van-der-pol.toml",
+                                         "S6-rayleigh-unconstrained.toml",
+                                         "S7-linear-tangent-steering.toml",
+                                         "S8-goddard-rocket.toml",
+                                         "S9-robot-arm-min-time.toml",
+                                         "S10-catalyst-mixing.toml",
+                                         "S11-hanging-chain.toml",
+                                         "S12-gasoil-parameter-estimation.toml",
+                                         "S13-hang-glider.toml",
+                                         "S14-lotka-volterra-fishing.toml"));
+
+}  // namespace

@@ -156,6 +156,9 @@ struct StateDefinition {
   /// empty: a simulation of the control guess, else the line between the known initial and
   /// final values. Single shooting does not use it.
   std::function<double(double)> guess{};
+  /// Multiple shooting's guess as values at equally spaced normalized times s = 0 … 1
+  /// (linearly interpolated; at least 2), when `guess` is empty.
+  std::vector<double> guess_values{};
 };
 /// Description of a control (kept by Problem).
 struct ControlDefinition {
@@ -279,6 +282,9 @@ class Problem {
   /// Guesses state s as guess(t) at the nodes of multiple shooting, t the node's time under
   /// the guessed initial and final times.
   void set_state_guess(State s, std::function<double(double)> guess);
+  /// Guesses state s by values at equally spaced normalized times s = 0 … 1 (at least 2),
+  /// linearly interpolated at the nodes of multiple shooting.
+  void set_state_guess(State s, std::vector<double> values);
   /// Replaces the knot grid of control c (keeping its options otherwise); the guess is
   /// reset to the options' scalar guess unless guess_values fit the new grid.
   void set_control_grid(Control c, control::KnotGrid grid);
