@@ -129,3 +129,70 @@ INSTANTIATE_TEST_SUITE_P(TestData,
                                          "S14-lotka-volterra-fishing.toml"));
 
 }  // namespace
+
+namespace {
+
+TEST(MultipleShooting, ExampleFilesWithEventsAndFreeTimes) {
+  // An interior-point condition (an event) and a free final time with bang-bang control.
+  for (const char* name : {"interior-point.toml", "free-final-time.toml"}) {
+    SCOPED_TRACE(name);
+    const FileResult shot = solve_file(fs::path(TOMP_SOURCE_DIR) / "examples" / name, "multiple");
+    ASSERT_TRUE(shot.solution.converged()) << shot.solution.message;
+    EXPECT_NEAR(shot.solution.objective, shot.reference, shot.tolerance);
+  }
+}
+
+TEST(MultipleShooting, ThreadsGiveTheSerialResult) {
+  const auto problem = make_brachistochrone();
+  for (const auto method :
+       {tomp::ocp::GradientMethod::kExact, tomp::ocp::GradientMethod::kForward}) {
+    SolveOptions serial = multiple(brachistochrone_options());
+    serial.gradients = method;
+    SolveOptions parallel = serial;
+    parallel.threads = 3;
+    const Solution a = tomp::ocp::solve(problem, serial);
+    const Solution b = tomp::ocp::solve(problem, parallel);
+    ASSERT_TRUE(a.converged()) << a.message;
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.objective, b.objective);
+    EXPECT_EQ(a.x, b.x);
+  }
+}
+
+TEST(MultipleShooting, ExactGradientsAgreeWithCentralDifferences) {
+  // At the guess and with equal segments across the knots; every row, continuity included.
+  for (const int segments : {0, 9}) {
+    for (const auto setup : {BrachistochroneSetup{},
+                             BrachistochroneSetup{.theta_guess = 0.4,
+                             .constraint_method = tomp::ocp::PathMethod::kIntegral}}) {
+      SolveOptions options = multiple(brachistochrone_options(), segments);
+      options.gradients = tomp::ocp::GradientMethod::kExact;
+      const auto check = tomp::ocp::check_derivatives(make_brachistochrone(setup), options);
+      ASSERT_TRUE(check.done);
+      EXPECT_LT(check.max_error, 1e-6)
+          << check.worst.front().function << " / " << check.worst.front().variable;
+    }
+  }
+}
+
+TEST(MultipleShooting, StartFromASolutionConvergesAtOnce) {
+  const auto problem = make_brachistochrone();
+  const Solution first = tomp::ocp::solve(problem, multiple(brachistochrone_options()));
+  ASSERT_TRUE(first.converged()) << first.message;
+  SolveOptions warm = multiple(brachistochrone_options());
+  warm.start = first.x;
+  const Solution second = tomp::ocp::solve(problem, warm);
+  ASSERT_TRUE(second.converged()) << second.message;
+  EXPECT_LE(second.iterations, 3);
+  EXPECT_NEAR(second.objective, first.objective, 1e-8);
+}
+
+TEST(MultipleShooting, OptionNamesRoundTrip) {
+  for (const auto method : {TranscriptionMethod::kSingle, TranscriptionMethod::kMultiple}) {
+    EXPECT_EQ(tomp::ocp::parse_transcription_method(tomp::ocp::to_string(method)), method);
+  }
+  EXPECT_THROW(tomp::ocp::parse_transcription_method("collocation"), tomp::InvalidArgument);
+  EXPECT_THROW((SolveOptions{.shooting_segments = -1}.validate()), tomp::InvalidArgument);
+}
+
+}  // namespace
