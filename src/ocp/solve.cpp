@@ -324,6 +324,25 @@ Problem with_guess_from(const Problem& problem, const Solution& start) {
       }
     }
   }
+  // Multiple shooting's node states: the start's trajectory, linear between its samples.
+  const auto& trajectory = start.trajectory;
+  for (std::size_t i = 0; i < problem.states().size() && trajectory.time.size() >= 2; ++i) {
+    const auto& names = trajectory.state_names;
+    const auto found = std::find(names.begin(), names.end(), problem.states()[i].name);
+    if (found == names.end()) {
+      continue;
+    }
+    const Eigen::VectorXd row = trajectory.states.row(found - names.begin()).transpose();
+    result.set_state_guess(State{static_cast<int>(i)}, [times = trajectory.time, row](double t) {
+      const auto upper = std::upper_bound(times.begin(), times.end(), t);
+      const auto k = std::clamp<std::ptrdiff_t>(
+          upper - times.begin(), 1, static_cast<std::ptrdiff_t>(times.size()) - 1);
+      const double t0 = times[static_cast<std::size_t>(k - 1)];
+      const double t1 = times[static_cast<std::size_t>(k)];
+      const double w = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
+      return (1.0 - w) * row[k - 1] + w * row[k];
+    });
+  }
   return result;
 }
 

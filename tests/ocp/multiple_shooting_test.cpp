@@ -196,3 +196,24 @@ TEST(MultipleShooting, OptionNamesRoundTrip) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(MultipleShooting, WarmStartFromACoarseSolutionTakesItsStates) {
+  // The node states of the fine grid come from the coarse solution's trajectory.
+  const auto coarse_problem = make_brachistochrone({.knots = 11});
+  const Solution coarse = tomp::ocp::solve(coarse_problem, multiple(brachistochrone_options()));
+  ASSERT_TRUE(coarse.converged()) << coarse.message;
+  const auto fine_problem = make_brachistochrone({.knots = 41});
+  const Solution cold = tomp::ocp::solve(fine_problem, multiple(brachistochrone_options()));
+  const Solution warm = tomp::ocp::solve(fine_problem, coarse, multiple(brachistochrone_options()));
+  ASSERT_TRUE(cold.converged()) << cold.message;
+  ASSERT_TRUE(warm.converged()) << warm.message;
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-6);
+  EXPECT_LT(warm.iterations, cold.iterations);
+  const auto guessed = tomp::ocp::with_guess_from(fine_problem, coarse);
+  ASSERT_TRUE(static_cast<bool>(guessed.states()[0].guess));
+  EXPECT_NEAR(guessed.states()[0].guess(coarse.final_time), 1.0, 1e-6);  // x(b) = 1
+}
+
+}  // namespace
