@@ -311,6 +311,52 @@ void Transcription::add_rows(int raw, const ConstraintBounds& bounds) {
   }
 }
 
+SegmentRange Transcription::row_segments(int r) const {
+  const auto& raw = raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])];
+  const int last = num_nodes() - 1;
+  switch (raw.kind) {
+    case RawKind::kContinuity:
+      return {raw.sample - 1, raw.sample - 1};
+    case RawKind::kPathPoint:
+    case RawKind::kStateBound: {
+      const double s = samples()[static_cast<std::size_t>(raw.sample)];
+      // The first breakpoint at or after s ends the breakpoint interval that holds s.
+      const int k = std::max(breakpoint_index(breakpoints(), s), 1);
+      int q = 0;
+      while (q < last && node_breakpoint(q + 1) < k) ++q;
+      // A path constraint at a node also sees the control there, which a constant control
+      // takes from the next segment's interval.
+      const bool at_node = q < last && node_breakpoint(q + 1) == k &&
+                           breakpoints()[static_cast<std::size_t>(k)] == s;
+      return {q, raw.kind == RawKind::kPathPoint && at_node ? q + 1 : q};
+    }
+    case RawKind::kFinalState:
+      return {last, last};
+    case RawKind::kBoundary:
+    case RawKind::kIntegral:
+      break;
+  }
+  return {0, last};
+}
+
+std::vector<std::vector<int>> Transcription::jacobian_structure() const {
+  const int rows = num_equalities() + num_inequalities();
+  std::vector<std::vector<int>> structure(static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    const SegmentRange segments = row_segments(r);
+    const auto& raw = raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])];
+    const int subtracted =
+        raw.kind == RawKind::kContinuity ? node_variable(raw.sample, raw.source) : -1;
+    for (int j = 0; j < num_variables(); ++j) {
+      const SegmentRange& acts = influence(j);
+      if (j == subtracted || (acts.first <= segments.last && segments.first <= acts.last)) {
+        structure[static_cast<std::size_t>(r)].push_back(j);
+      }
+    }
+  }
+  return structure;
+}
+
 std::string Transcription::row_name(int r) const {
   return raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])].name;
 }

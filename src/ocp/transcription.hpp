@@ -91,6 +91,15 @@ class Transcription {
   }
   /// The shooting segments NLP variable j acts on.
   const SegmentRange& influence(int j) const { return influence_[static_cast<std::size_t>(j)]; }
+  /// The segments NLP row r (equalities first) depends on through the integration: a
+  /// continuity row the segment before its node, a sample the segment that holds it (a
+  /// sample at a node: the segment ending there), a fixed final value the last segment,
+  /// boundary and integral rows every segment.
+  SegmentRange row_segments(int r) const;
+  /// The Jacobian's structure for a sparse backend: for each row (equalities first) the
+  /// NLP variables its derivative may be nonzero in — those acting on a segment the row
+  /// depends on, and the node state a continuity row subtracts. Dense for single shooting.
+  std::vector<std::vector<int>> jacobian_structure() const;
 
   /// Physical value = scale * NLP value (per variable).
   const Eigen::VectorXd& scale() const { return scale_; }

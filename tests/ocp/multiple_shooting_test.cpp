@@ -217,3 +217,44 @@ TEST(MultipleShooting, WarmStartFromACoarseSolutionTakesItsStates) {
 }
 
 }  // namespace
+
+namespace {
+
+/// z' = z² + u from z(0) = 1 to z(2) = 0 with the least ∫u²: under the control guess u = 0
+/// the state blows up at t = 1, so single shooting cannot even evaluate its start.
+tomp::ocp::Problem escape_problem() {
+  tomp::ocp::Problem problem;
+  const auto z = problem.add_state("z", {.initial = 1.0, .final = 0.0});
+  problem.add_control("u", {.guess = 0.0, .knots = 21});
+  problem.set_final_time(2.0);
+  problem.set_dynamics([](const auto&, const auto& state, const auto& u, const auto&, auto& dz) {
+    dz[0] = state[0] * state[0] + u[0];
+  });
+  problem.set_lagrange_cost(
+      [](const auto&, const auto&, const auto& u, const auto&) { return u[0] * u[0]; });
+  // The state guessed as the line from z(0) to z(2): each segment from its node stays finite.
+  problem.set_state_guess(z, [](double t) { return 1.0 - 0.5 * t; });
+  return problem;
+}
+
+TEST(MultipleShooting, SolvesWhatSingleShootingCannotStart) {
+  const auto problem = escape_problem();
+  const Solution single = tomp::ocp::solve(problem, SolveOptions{});
+  EXPECT_FALSE(single.converged());
+  const Solution shot = tomp::ocp::solve(problem, multiple(SolveOptions{}));
+  ASSERT_TRUE(shot.converged()) << shot.message;
+  EXPECT_LT(shot.max_constraint_violation, 1e-6);
+  // Started from multiple shooting's optimum, single shooting confirms it.
+  SolveOptions confirm;
+  confirm.start = shot.x.head(21);
+  const Solution check = tomp::ocp::solve(problem, confirm);
+  ASSERT_TRUE(check.converged()) << check.message;
+  EXPECT_NEAR(check.objective, shot.objective, 1e-5 * std::max(1.0, shot.objective));
+  std::printf("single from u = 0: %s (%s); multiple: %d iterations, objective %.8g\n",
+              tomp::ocp::to_string(single.status),
+              single.message.c_str(),
+              shot.iterations,
+              shot.objective);
+}
+
+}  // namespace

@@ -4,10 +4,12 @@
 // user's value, function of time or values, clipped into the state bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <tomp/tomp.hpp>
 
 #include "examples/brachistochrone.hpp"
+#include "src/ocp/evaluator.hpp"
 #include "src/ocp/transcription.hpp"
 
 namespace {
@@ -99,6 +101,48 @@ TEST(StateGuess, TheUsersGuessClippedIntoTheBounds) {
   EXPECT_EQ(clipped.warnings().size(), 3U);  // one per interior node
   EXPECT_THROW(bounded.set_state_guess(tomp::ocp::State{0}, std::vector<double>{1.0}),
                tomp::InvalidArgument);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(JacobianStructure, HoldsEveryNonzeroOfTheDenseJacobian) {
+  using tomp::control::Interpolation;
+  for (const auto order :
+       {Interpolation::kLinear, Interpolation::kConstant, Interpolation::kCubic}) {
+    for (const int segments : {0, 7}) {
+      SCOPED_TRACE(::testing::Message()
+                   << "order " << static_cast<int>(order) << ", segments " << segments);
+      const Problem problem = tomp::examples::make_brachistochrone(
+          {.knots = 11, .order = order, .theta_guess = 0.4, .constraint_points = 23});
+      SolveOptions options = multiple();
+      options.shooting_segments = segments;
+      const Transcription tr(problem, options);
+      tomp::ocp::detail::Evaluator evaluator(tr, options, tomp::ocp::GradientMethod::kExact);
+      Eigen::VectorXd g;
+      Eigen::MatrixXd jacobian;
+      ASSERT_TRUE(evaluator.gradients(tr.guess(), g, jacobian)) << evaluator.message();
+      const auto structure = tr.jacobian_structure();
+      ASSERT_EQ(static_cast<Eigen::Index>(structure.size()), jacobian.rows());
+      std::size_t entries = 0;
+      for (Eigen::Index r = 0; r < jacobian.rows(); ++r) {
+        const auto& columns = structure[static_cast<std::size_t>(r)];
+        entries += columns.size();
+        for (Eigen::Index j = 0; j < jacobian.cols(); ++j) {
+          if (jacobian(r, j) != 0.0) {
+            EXPECT_TRUE(std::binary_search(columns.begin(), columns.end(), static_cast<int>(j)))
+                << tr.row_name(static_cast<int>(r)) << " / "
+                << tr.variable_name(static_cast<int>(j));
+          }
+        }
+      }
+      // Sparse: far from the dense count for local controls.
+      if (order != Interpolation::kCubic) {
+        EXPECT_LT(entries, static_cast<std::size_t>(jacobian.size()) / 2);
+      }
+    }
+  }
 }
 
 }  // namespace
