@@ -291,7 +291,8 @@ feasibility_tolerance = 1e-7
 time_step_ratio = 0.25
 threads = 2
 starts = 1
-transcription = "single"
+transcription = "multiple"
+shooting_segments = 12
 nlp_solver = "slsqp"
 rk4_step = 0.01
 max_ode_steps = 1000
@@ -320,6 +321,8 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.check_refinement, 5);
   EXPECT_TRUE(o.check_derivatives);
   EXPECT_EQ(o.max_memory_mb, 4096.5);
+  EXPECT_EQ(o.transcription, tomp::ocp::TranscriptionMethod::kMultiple);
+  EXPECT_EQ(o.shooting_segments, 12);
   EXPECT_NO_THROW(o.validate());
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
