@@ -6,6 +6,8 @@
 // guesses.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cstdio>
 #include <filesystem>
 #include <tomp/loader/problem_file.hpp>
@@ -93,6 +95,15 @@ FileResult solve_file(const fs::path& path, const char* transcription) {
 class MultipleShootingFile : public testing::TestWithParam<const char*> {};
 
 TEST_P(MultipleShootingFile, ReachesTheReferenceLikeSingleShooting) {
+#ifdef __SANITIZE_ADDRESS__
+  // About 45 s each in the release build (the dense QP on 300+ variables), several minutes
+  // under AddressSanitizer: the release suite checks their optimum, the sanitizer run the
+  // same code paths on the twelve other files.
+  const std::string name = GetParam();
+  if (name == "S9-robot-arm-min-time.toml" || name == "S13-hang-glider.toml") {
+    GTEST_SKIP() << "slow under AddressSanitizer; run in the release suite";
+  }
+#endif
   const fs::path path = fs::path(TOMP_SOURCE_DIR) / "tests/data" / GetParam();
   const FileResult single = solve_file(path, "single");
   const FileResult shot = solve_file(path, "multiple");
