@@ -6,10 +6,9 @@
 // guesses.
 #include <gtest/gtest.h>
 
-#include <string>
-
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <tomp/loader/problem_file.hpp>
 #include <tomp/tomp.hpp>
 
