@@ -273,7 +273,7 @@ const std::vector<Entry>& entries() {
     add("nlp_solver",
         Type::kString,
         "\"slsqp\"",
-        "\"slsqp\" (ours, dense) or \"ipopt\" (interior point, sparse; NLP files only so far)",
+        "\"slsqp\" (ours, dense) or \"ipopt\" (interior point, sparse Jacobian)",
         true,
         true,
         [](const OptionValue& v, detail::OptionTargets& o) {
@@ -286,12 +286,8 @@ const std::vector<Entry>& entries() {
           if (!nlp::is_available(solver)) {
             return fmt::format(R"("{}" is not available in this build of tomp)", v.text);
           }
-          if (o.nlp_solver == nullptr) {
-            // Optimal-control files: the OCP solve runs SLSQP only so far.
-            if (solver == nlp::NlpSolver::kSlsqp) return std::string();
-            return fmt::format(R"("{}" is not available yet (only "slsqp"))", v.text);
-          }
-          *o.nlp_solver = solver;
+          if (o.ocp != nullptr) o.ocp->nlp_solver = solver;
+          if (o.nlp_solver != nullptr) *o.nlp_solver = solver;
           return std::string();
         });
     add("rk4_step",

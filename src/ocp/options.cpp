@@ -55,6 +55,10 @@ void SolveOptions::validate() const {
   positive("integral_tolerance", integral_tolerance);
   positive("kkt_tolerance", kkt_tolerance);
   positive("feasibility_tolerance", feasibility_tolerance);
+  if (!nlp::is_available(nlp_solver)) {
+    problems.push_back(fmt::format("nlp_solver = {} is not available in this build of tomp",
+                                   nlp::to_string(nlp_solver)));
+  }
   if (rk4_step > 1.0) {
     problems.push_back(fmt::format("rk4_step = {} must not exceed 1 (normalized time)", rk4_step));
   }

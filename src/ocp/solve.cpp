@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// The optimal-control driver: SLSQP by reverse communication, the simulator answering
-// each request (Kraft 1994, Figure 1), then the solution mapped back to the problem's
-// names, sampled on the output grid and checked a posteriori.
+// The optimal-control driver: the NLP of the transcription solved by the chosen backend
+// (nlp/solver.hpp: SLSQP, whose requests the simulator answers as in Kraft 1994, Figure 1,
+// or IPOPT), then the solution mapped back to the problem's names, sampled on the output
+// grid and checked a posteriori.
 #include "tomp/ocp/solve.hpp"
 
 #include <fmt/format.h>
@@ -225,40 +226,29 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   }
   const Eigen::VectorXd start_point =
       options.start.size() != 0 ? tr.to_scaled(options.start) : tr.guess();
-  nlp::Slsqp slsqp(tr.num_variables(),
-                   tr.num_equalities(),
-                   tr.num_inequalities(),
-                   tr.lower(),
-                   tr.upper(),
-                   nlp_options);
-  const int m = tr.num_equalities() + tr.num_inequalities();
-  double f = 0.0;
-  Eigen::VectorXd c(m), g(tr.num_variables());
-  Eigen::MatrixXd jacobian(m, tr.num_variables());
+  // The evaluator as an NLP for the backend interface (nlp/solver.hpp); a failed simulation
+  // is a point that cannot be evaluated: SLSQP backtracks, IPOPT cuts its step.
   std::string failure;
-  for (auto request = slsqp.start(start_point); request != nlp::Request::kDone;
-       request = slsqp.resume()) {
-    const Eigen::VectorXd& x = slsqp.x();
-    if (request == nlp::Request::kEvaluateFunctions || request == nlp::Request::kEvaluateAll) {
-      if (!evaluator.functions(x, f, c)) {
-        // A failed simulation is a non-finite trial point: SLSQP backtracks.
+  nlp::NlpProblem nlp_problem{tr.num_variables(),
+                              tr.num_equalities(),
+                              tr.num_inequalities(),
+                              tr.lower(),
+                              tr.upper(),
+                              {},
+                              {}};
+  nlp_problem.functions = [&](const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
+    if (evaluator.functions(x, f, c)) return true;
+    failure = evaluator.message();
+    return false;
+  };
+  nlp_problem.gradients =
+      [&](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
+        if (evaluator.gradients(x, g, jacobian)) return true;
         failure = evaluator.message();
-        f = kNaN;
-        c.setConstant(kNaN);
-      }
-      slsqp.set_functions(f, c);
-    }
-    if (request == nlp::Request::kEvaluateGradients || request == nlp::Request::kEvaluateAll) {
-      if (!evaluator.gradients(x, g, jacobian)) {
-        failure = evaluator.message();
-        g.setConstant(kNaN);
-        jacobian.setConstant(kNaN);
-      }
-      slsqp.set_gradients(g, jacobian);
-    }
-  }
-
-  const auto& summary = slsqp.summary();
+        return false;
+      };
+  const auto summary = nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options})
+                           ->solve(nlp_problem, start_point);
   solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {
@@ -267,8 +257,14 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   solution.iterations = summary.iterations;
   solution.elastic_iterations = summary.elastic_iterations;
   solution.kkt = summary.kkt_measure;
-  const Eigen::VectorXd x_final = summary.x.size() > 0 ? summary.x : slsqp.x();
+  // Without a final point (a start that could not be evaluated), the start clipped into the
+  // bounds, where the solvers stopped.
+  const Eigen::VectorXd x_final =
+      summary.x.size() > 0 ? summary.x
+                           : Eigen::VectorXd(start_point.cwiseMax(tr.lower()).cwiseMin(tr.upper()));
   const Eigen::VectorXd physical = tr.to_physical(x_final);
+  double f = 0.0;
+  Eigen::VectorXd c(tr.num_equalities() + tr.num_inequalities());
   if (evaluator.functions(x_final, f, c)) {
     solution.objective = sign * f;
     solution.max_constraint_violation = violation_of(c, tr.num_equalities());

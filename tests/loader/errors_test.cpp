@@ -1045,8 +1045,9 @@ transcription = "multiple"
       R"msg(t.toml: options.transcription: "multiple" is not available yet (only "single"))msg");
 }
 
-TEST(LoaderErrors, IpoptNotAvailable) {
-  EXPECT_EQ(error_of(R"toml([time]
+TEST(LoaderErrors, UnknownNlpSolver) {
+  EXPECT_EQ(
+      error_of(R"toml([time]
 final = 1.0
 [states]
 x = { initial = 0.0 }
@@ -1059,9 +1060,9 @@ x = "u"
 [objective]
 lagrange = "u^2"
 [options]
-nlp_solver = "ipopt"
+nlp_solver = "snopt"
 )toml"),
-            R"msg(t.toml: options.nlp_solver: "ipopt" is not available yet (only "slsqp"))msg");
+      R"msg(t.toml: options.nlp_solver: unknown NLP solver "snopt" (expected "slsqp" or "ipopt"))msg");
 }
 
 TEST(LoaderErrors, NlpOnlyOption) {

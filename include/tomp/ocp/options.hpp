@@ -60,6 +60,11 @@ struct SolveOptions {
   /// Largest constraint violation of the NLP accepted at a converged point, in the units of
   /// the (scaled) constraints (nlp::SlsqpOptions::feasibility_tolerance).
   double feasibility_tolerance = 1e-6;
+  /// The NLP backend (tomp/nlp/solver.hpp, docs/nlp.md): SLSQP (the default, dense) or IPOPT
+  /// (interior point, limited-memory Hessian). The four fields above map onto IPOPT's tol,
+  /// max_iter, dual_inf_tol/compl_inf_tol and constr_viol_tol; callback and log see the same
+  /// records with either.
+  nlp::NlpSolver nlp_solver = nlp::NlpSolver::kSlsqp;
   /// Integrator (DOPRI5 by default; RK4 runs with fixed steps of rk4_step in normalized time).
   ode::Method integrator = ode::Method::kDopri5;
   /// Integrator relative and absolute tolerance (rtol = atol), in (0, 1).
