@@ -78,6 +78,10 @@ void SolveOptions::validate() const {
     problems.push_back(fmt::format(
         "time_step_ratio = {} must be finite and at least 0 (0: no bound)", time_step_ratio));
   }
+  if (!nlp::is_available(nlp_solver)) {
+    problems.push_back(fmt::format("nlp_solver = {} is not available in this build of tomp",
+                                   nlp::to_string(nlp_solver)));
+  }
   if (rk4_step > 1.0) {
     problems.push_back(fmt::format("rk4_step = {} must not exceed 1 (normalized time)", rk4_step));
   }

@@ -1061,8 +1061,9 @@ lagrange = "u^2"
       R"msg(t.toml: states.x.guess: 1 values; a list guess needs at least 2 (equally spaced from the initial to the final time))msg");
 }
 
-TEST(LoaderErrors, IpoptNotAvailable) {
-  EXPECT_EQ(error_of(R"toml([time]
+TEST(LoaderErrors, UnknownNlpSolver) {
+  EXPECT_EQ(
+      error_of(R"toml([time]
 final = 1.0
 [states]
 x = { initial = 0.0 }
@@ -1075,9 +1076,9 @@ x = "u"
 [objective]
 lagrange = "u^2"
 [options]
-nlp_solver = "ipopt"
+nlp_solver = "snopt"
 )toml"),
-            R"msg(t.toml: options.nlp_solver: "ipopt" is not available yet (only "slsqp"))msg");
+      R"msg(t.toml: options.nlp_solver: unknown NLP solver "snopt" (expected "slsqp" or "ipopt"))msg");
 }
 
 TEST(LoaderErrors, NlpOnlyOption) {
