@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <utility>
 
 #include "examples/brachistochrone.hpp"
 #include "src/ocp/evaluator.hpp"
+#include "src/ocp/time_step.hpp"
 #include "src/ocp/transcription.hpp"
 #include "tomp/nlp/slsqp.hpp"
 #include "tomp/ocp/solve.hpp"
@@ -41,6 +43,9 @@ tomp::nlp::SlsqpSummary inline_loop(const tomp::ocp::Problem& problem,
   nlp_options.scale_initial_hessian = true;
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
+  auto time_box = detail::time_step_bound(tr, options, tr.guess());
+  nlp_options.step_bound_ratio = std::move(time_box.ratio);
+  nlp_options.step_bound_floor = std::move(time_box.floor);
   tomp::nlp::Slsqp slsqp(tr.num_variables(),
                          tr.num_equalities(),
                          tr.num_inequalities(),
