@@ -80,7 +80,7 @@ Slsqp::Slsqp(int num_variables,
   lsei_.set_rank_tolerance(options_.dependency_tolerance);
 
   // Workspace for the LSQ problem (the elastic one is sized on first use).
-  const Eigen::Index mg_max = (m_ - meq_) + num_lower_ + num_upper_;
+  const Eigen::Index mg_max = (m_ - meq_) + num_lower_ + num_upper_;  // >= the rows used
   e_.setZero(n_, n_);
   fvec_.setZero(n_);
   cmat_.setZero(meq_, n_);
@@ -293,16 +293,16 @@ LsqStatus Slsqp::solve_lsq() {
     hvec_(row) = -sc * c_(j);
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(step_lower(i))) {
+    if (std::isfinite(lower_(i))) {
       gmat_(row, i) = 1.0;
-      hvec_(row) = step_lower(i);
+      hvec_(row) = lower_(i) - xk_(i);
       ++row;
     }
   }
   for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::isfinite(step_upper(i))) {
+    if (std::isfinite(upper_(i))) {
       gmat_(row, i) = -1.0;
-      hvec_(row) = -step_upper(i);
+      hvec_(row) = xk_(i) - upper_(i);
       ++row;
     }
   }
@@ -314,8 +314,19 @@ LsqStatus Slsqp::solve_lsq() {
     r_(j) = row_scale_(j) * lambda_(j);
     max_scaled_multiplier_ = std::max(max_scaled_multiplier_, std::abs(lambda_(j)));
   }
-  // Clip d into the bounds (slsqp.md §12.1) and the trust box.
-  clip_step();
+  // Clip d into the bounds (slsqp.md §12.1), then shorten it into the trust box: the same
+  // direction with this QP's multipliers, a shorter first trial of the line search. (The
+  // box as bounds of this QP would turn the direction where it binds, and could make a
+  // consistent linearization "inconsistent"; on the Goddard rocket that path ended
+  // "line_search_failed", the shortened step converges as without the box.)
+  double shortening = 1.0;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    s_(i) = std::clamp(sol_(i), lower_(i) - xk_(i), upper_(i) - xk_(i));
+    if (std::abs(s_(i)) > step_bound_(i))
+      shortening = std::min(shortening, step_bound_(i) / std::abs(s_(i)));
+  }
+  s_ *= shortening;
+  step_limited_ = shortening < 1.0;
   return LsqStatus::kOk;
 }
 
@@ -409,7 +420,8 @@ double Slsqp::step_upper(Eigen::Index i) const {
 }
 
 void Slsqp::clip_step() {
-  // The step is "limited" when the trust box, not a bound of x, stops a component of it.
+  // The elastic step into the bounds and the trust box. The step is "limited" when the
+  // box, not a bound of x, stops a component of it.
   step_limited_ = false;
   for (Eigen::Index i = 0; i < n_; ++i) {
     s_(i) = std::clamp(sol_(i), step_lower(i), step_upper(i));
@@ -418,26 +430,6 @@ void Slsqp::clip_step() {
         (s_(i) >= reach && step_bound_(i) < upper_(i) - xk_(i)))
       step_limited_ = true;
   }
-}
-
-bool Slsqp::shortened_unboxed_step() {
-  // The box is no constraint of the problem and must not turn a consistent linearization
-  // into an "inconsistent" one (elastic step, penalty memory, no convergence test): when
-  // only the box makes the QP incompatible, the step of the QP without it, shortened into
-  // the box (a shorter first trial of the same direction, with that QP's multipliers).
-  box_work_ = step_bound_;
-  step_bound_.setConstant(kInf);
-  const bool consistent = solve_lsq() == LsqStatus::kOk;
-  step_bound_.swap(box_work_);
-  if (!consistent) return false;
-  double shortening = 1.0;
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    if (std::abs(s_(i)) > step_bound_(i))
-      shortening = std::min(shortening, step_bound_(i) / std::abs(s_(i)));
-  }
-  s_ *= shortening;
-  step_limited_ = shortening < 1.0;
-  return true;
 }
 
 LsqStatus Slsqp::search_direction() {
@@ -453,8 +445,6 @@ LsqStatus Slsqp::search_direction() {
   badlin_ = false;
   elastic_stationary_ = false;
   LsqStatus status = solve_lsq();
-  if (status == LsqStatus::kIncompatible && ratio.size() != 0 && shortened_unboxed_step())
-    return LsqStatus::kOk;
   if (status != LsqStatus::kIncompatible && status != LsqStatus::kSingularC) return status;
   // Inconsistent linearization: the elastic QP.
   badlin_ = true;

@@ -108,10 +108,9 @@ class Slsqp {
   linalg::LsqStatus search_direction();
   linalg::LsqStatus solve_lsq();
   linalg::LsqStatus solve_elastic(double rho, bool quadratic);
-  double step_lower(Eigen::Index i) const;  // QP bounds of d_i: the bounds of x and the box
+  double step_lower(Eigen::Index i) const;  // elastic QP bounds of d_i: the bounds of x, the box
   double step_upper(Eigen::Index i) const;
   void clip_step();  // s_ = sol_ clipped into them; sets step_limited_
-  bool shortened_unboxed_step();
   void fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorXd> f);
   double violation_sum(const Eigen::VectorXd& c) const;
   double violation_max(const Eigen::VectorXd& c) const;
@@ -149,8 +148,8 @@ class Slsqp {
   bool badlin_ = false;              // the step comes from the elastic QP
   bool elastic_stationary_ = false;  // the elastic QP at its largest penalty gave no step
   bool hessian_is_identity_ = true;
-  Eigen::VectorXd step_bound_, box_work_;  // trust-box half-widths Delta_i at x_k (+inf: none)
-  bool step_limited_ = false;              // the box, not a bound of x, limited the last QP step
+  Eigen::VectorXd step_bound_;  // trust-box half-widths Delta_i at x_k (+inf: none)
+  bool step_limited_ = false;   // the box, not a bound of x, limited the last QP step
   bool pending_test_b_ = false;
   double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, t0_ = 0.0, kkt_k_ = 0.0;
   double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set

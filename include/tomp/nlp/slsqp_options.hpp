@@ -109,19 +109,20 @@ struct SlsqpOptions {
   /// before B is reset and, with B = I, the solve ends "numerical error".
   double min_nonfinite_step = 1e-10;
   /// Optional trust box on the QP step, per variable (empty, the default: no box). With n
-  /// entries, each > 0 or +inf (+inf: no box on that variable), the QP step d is limited to
-  /// |d_i| <= Delta_i = step_bound_ratio_i * max(|x_i|, step_bound_floor_i), in the ordinary
-  /// and the elastic QP alike, so that no iterate changes such a variable by more than that
-  /// fraction of its magnitude. Meant for variables a full step can ruin: a free time
-  /// horizon pushed to ~0 by the first steps, where every derivative of the trajectory
-  /// vanishes and the linearization becomes useless. The box is relative to the variable:
-  /// at a solution x* it has the half-width ratio * max(|x*_i|, floor_i) > 0 while the QP
-  /// steps tend to 0, so near x* it is inactive and never blocks convergence (nor the fast
-  /// local rate). It is not a constraint of the problem: its multipliers are discarded
-  /// (they do not enter the KKT measure), an iteration whose step the box limits is never
-  /// taken as a "negligible step" or "no descent" convergence, and when only the box makes
-  /// the linearized constraints inconsistent, the step of the QP without the box is
-  /// shortened into it instead of switching to the elastic QP.
+  /// entries, each > 0 or +inf (+inf: no box on that variable), the step d is limited to
+  /// |d_i| <= Delta_i = step_bound_ratio_i * max(|x_i|, step_bound_floor_i), so that no
+  /// iterate changes such a variable by more than that fraction of its magnitude. The
+  /// elastic QP has the box among its bounds; the step of the ordinary QP is shortened into
+  /// it (same direction and multipliers): as bounds of that QP the box turns the direction
+  /// where it binds and can make a consistent linearization look inconsistent, which on the
+  /// Goddard rocket (tests/data/S8) led the solve to a "line_search_failed" end. Meant for
+  /// variables a full step can ruin: a free time horizon pushed to ~0 by the first steps, where
+  /// every derivative of the trajectory vanishes and the linearization becomes useless. The box is
+  /// relative to the variable: at a solution x* it has the half-width ratio * max(|x*_i|, floor_i)
+  /// > 0 while the QP steps tend to 0, so near x* it is inactive and never blocks convergence (nor
+  /// the fast local rate). It is not a constraint of the problem: its multipliers are discarded
+  /// (they do not enter the KKT measure), and an iteration whose step the box limits is
+  /// never taken as a "negligible step" or "no descent" convergence.
   Eigen::VectorXd step_bound_ratio{};
   /// Floor of the magnitude in the trust box above (n entries, each finite and > 0; empty:
   /// 1 for every variable), in the units of x: a variable at or near 0 may still move by
