@@ -327,7 +327,7 @@ max_memory_mb = 4096.5
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 21);
+  EXPECT_EQ(ocp_options, 22);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {
