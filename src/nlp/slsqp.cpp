@@ -323,6 +323,7 @@ LsqStatus Slsqp::solve_elastic(double rho, bool quadratic) {
   // doubles the price only at a scaled violation of 100, and the ratio of the relaxation
   // part of ||F||^2 to the step part stays ~1e2 rho / ||g||^2 (rho <= 1e4 ||g|| by default),
   // so that the step keeps about 1e-8 relative accuracy in the least-squares solve.
+  elastic_price_ = quadratic ? 0.0 : rho;
   const Eigen::Index ne = 2 * meq_ + (m_ - meq_);
   const Eigen::Index nu = n_ + ne;
   const Eigen::Index ng = ne + num_lower_ + num_upper_ + ne;
@@ -538,6 +539,15 @@ Request Slsqp::iterate() {
     // (whose step meets the linearized constraints); the elastic step may leave part of the
     // linearized violation, which the prediction keeps.
     h3_ = gs - penalty_term(c_) + (badlin_ ? linearized_penalty_term() : 0.0);
+    if (badlin_ && h3_ >= 0.0 && elastic_price_ > 0.0) {
+      // The remembered weights differ from the elastic QP's price (a weight far above it
+      // makes a relaxation the QP bought cheaply look expensive). With every weight at the
+      // price, the step (minimizing the QP model plus the priced linearized violation) is a
+      // descent direction of the merit function (Fletcher's Sl1QP).
+      for (Eigen::Index j = 0; j < m_; ++j) mu_(j) = elastic_price_ * row_scale_(j);
+      t0_ = f_ + penalty_term(c_);
+      h3_ = gs - penalty_term(c_) + linearized_penalty_term();
+    }
     if (h3_ >= 0.0) {
       // No descent direction: accept a KKT point, else reset B (slsqp.md §12.2).
       if (h2 < options_.feasibility_tolerance && !badlin_ && kkt_k_ < options_.kkt_tolerance)
@@ -549,6 +559,7 @@ Request Slsqp::iterate() {
     alpha_ = 1.0;
     alpha_total_ = 1.0;
     line_ = 0;
+    soc_trial_ = false;
     return trial_point();
   }
 }
@@ -582,7 +593,26 @@ Request Slsqp::line_search() {
                               "down to {:.3g} of the QP step with B = I",
                               alpha_total_));
   }
-  const double h1 = f_trial_ + penalty_term(c_trial_) - t0_;
+  double h1 = f_trial_ + penalty_term(c_trial_) - t0_;
+  if (soc_trial_) {
+    // The corrected full step was tried: keep it when it passes the Armijo test and has less
+    // violation than the full step it corrects (the weights mu = 1.5 |r| are zero on rows
+    // the first QP did not hold active: without this test a corrected point that violates
+    // them is free, and two points can alternate forever), else back to the QP step.
+    soc_trial_ = false;
+    if (!(h1 <= options_.armijo_factor * h3_ && violation_sum(c_trial_) < violation_full_)) {
+      s_ = s_full_;
+      h1 = h1_full_;
+    }
+  } else if (line_ == 1 && line_ + 1 < options_.max_line_search_trials &&
+             options_.second_order_correction && !badlin_ &&
+             !(h1 <= options_.armijo_factor * h3_) && penalty_term(c_trial_) > penalty_term(c_)) {
+    if (second_order_correction()) {
+      h1_full_ = h1;
+      violation_full_ = violation_sum(c_trial_);
+      return request_;
+    }
+  }
   if (!(h1 <= options_.armijo_factor * h3_) && line_ < options_.max_line_search_trials) {
     alpha_ = std::max(h3_ / (2.0 * (h3_ - h1)), options_.min_step_reduction);
     return trial_point();
@@ -669,6 +699,39 @@ Request Slsqp::after_gradients() {
     if (!reset_hessian()) return no_descent();
   }
   return iterate();
+}
+
+bool Slsqp::second_order_correction() {
+  // The full QP step was rejected and the penalty grew: the constraints curve away from
+  // their linearization (quadratically in the step; the Maratos effect). Solve the QP again
+  // with the constraint values c(x + s) - A s in place of c(x) (Fletcher 1982; Nocedal and
+  // Wright, Section 18.3), whose step meets the constraints to second order, and try it with
+  // the prediction of the first step.
+  s_full_ = s_;
+  const Eigen::VectorXd r_full = r_;
+  const double max_multiplier = max_scaled_multiplier_;
+  Eigen::VectorXd c_point = c_;
+  c_ = c_trial_;
+  c_.noalias() -= a_ * s_full_;
+  const LsqStatus status = solve_lsq();
+  c_ = std::move(c_point);
+  r_ = r_full;
+  max_scaled_multiplier_ = max_multiplier;
+  // The correction is of second order in the step near a solution; one as long as half the
+  // step means the constraints' curvature is not a local effect, and the corrected point is
+  // no refinement of the step (far from the solution it may lead elsewhere).
+  if (status != LsqStatus::kOk || !s_.allFinite() || (s_ - s_full_).norm() > 0.5 * s_full_.norm()) {
+    s_ = s_full_;
+    return false;
+  }
+  ++line_;
+  ++summary_.second_order_corrections;
+  soc_trial_ = true;
+  x_ = (xk_ + s_).cwiseMax(lower_).cwiseMin(upper_);
+  s_ = x_ - xk_;
+  phase_ = Phase::kLineSearch;
+  request_ = Request::kEvaluateFunctions;
+  return true;
 }
 
 void Slsqp::ldl_update(Eigen::VectorXd& z, double sigma) {

@@ -69,6 +69,8 @@ std::string SlsqpSummary::full_report() const {
   if (finite_difference_evaluations > 0)
     out += fmt::format("  finite-difference f/c     {}\n", finite_difference_evaluations);
   out += fmt::format("  Hessian resets            {}\n", hessian_resets);
+  if (second_order_corrections > 0)
+    out += fmt::format("  second-order corrections  {}\n", second_order_corrections);
   if (elastic_iterations > 0)
     out += fmt::format("  elastic QP iterations     {}\n", elastic_iterations);
   out += fmt::format("  wall time                 {:.6f} s\n", wall_seconds);

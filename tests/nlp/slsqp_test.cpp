@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -580,3 +581,49 @@ TEST(SlsqpWeakness, StartingAtTheSolutionConvergesImmediately) {
 }
 
 }  // namespace
+
+// --- Line search: the Maratos effect ------------------------------------------------------
+
+// Powell's example (Nocedal and Wright, Example 15.4): min 2 (x1^2 + x2^2 - 1) - x1 on the
+// unit circle, solution (1, 0) with multiplier 3/2. B = I is the exact Hessian of the
+// Lagrangian there, so every QP step is a Newton step; from a point on the circle the full
+// step leaves it (the violation grows quadratically) and the l1 merit function rejects it.
+NlpProblem powell_circle() {
+  NlpProblem q{2, 1, 0, V(), V(), {}, {}};
+  q.functions = [](const V& x, double& f, V& c) {
+    const double r2 = x.squaredNorm();
+    f = 2.0 * (r2 - 1.0) - x(0);
+    c.resize(1);
+    c(0) = r2 - 1.0;
+    return true;
+  };
+  q.gradients = [](const V& x, V& g, M& a) {
+    g = 4.0 * x;
+    g(0) -= 1.0;
+    a.resize(1, 2);
+    a.row(0) = 2.0 * x.transpose();
+    return true;
+  };
+  return q;
+}
+
+TEST(SlsqpLineSearch, SecondOrderCorrectionAcceptsFullStepsOnCurvedConstraints) {
+  const V x0 = (V(2) << std::cos(0.3), std::sin(0.3)).finished();
+  const auto with = minimize(powell_circle(), x0);
+  SlsqpOptions off;
+  off.second_order_correction = false;
+  const auto without = minimize(powell_circle(), x0, off);
+  ASSERT_EQ(with.status, SlsqpStatus::kConverged) << with.message;
+  ASSERT_EQ(without.status, SlsqpStatus::kConverged) << without.message;
+  EXPECT_NEAR(with.x(0), 1.0, 1e-6);
+  EXPECT_NEAR(with.x(1), 0.0, 1e-6);
+  EXPECT_GT(with.second_order_corrections, 0);
+  EXPECT_EQ(without.second_order_corrections, 0);
+  // Without the correction the full step is cut back; with it every step is a full one.
+  double shortest_without = 1.0;
+  for (const auto& r : without.records)
+    shortest_without = std::min(shortest_without, r.step_length);
+  EXPECT_LT(shortest_without, 1.0);
+  for (const auto& r : with.records) EXPECT_EQ(r.step_length, 1.0) << "iteration " << r.iteration;
+  EXPECT_LT(with.iterations, without.iterations);
+}

@@ -103,6 +103,7 @@ class Slsqp {
   Request no_descent();
   Request finish(SlsqpStatus status, std::string message);
   bool reset_hessian();
+  bool second_order_correction();
   linalg::LsqStatus search_direction();
   linalg::LsqStatus solve_lsq();
   linalg::LsqStatus solve_elastic(double rho, bool quadratic);
@@ -144,7 +145,12 @@ class Slsqp {
   bool elastic_stationary_ = false;  // the elastic QP at its largest penalty gave no step
   bool hessian_is_identity_ = true;
   bool pending_test_b_ = false;
+  bool soc_trial_ = false;       // the trial point is the second-order-corrected step
+  double h1_full_ = 0.0;         // merit change of the rejected full QP step
+  double violation_full_ = 0.0;  // sum of the violations there
+  Eigen::VectorXd s_full_;       // the rejected full QP step
   double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, t0_ = 0.0, kkt_k_ = 0.0;
+  double elastic_price_ = 0.0;          // l1 price of the last elastic QP solved (0: quadratic)
   double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set
   double max_scaled_multiplier_ = 0.0;  // largest |multiplier| of a scaled row seen
   std::chrono::steady_clock::time_point start_time_;

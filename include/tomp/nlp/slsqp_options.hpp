@@ -65,6 +65,16 @@ struct SlsqpOptions {
   /// optimal-control driver switches it on, where the identity's scale is arbitrary (knot
   /// values beside times) and it brings all 54 starts of Table I to the optimum.
   bool scale_initial_hessian = false;
+  /// Second-order correction (Fletcher 1982; Nocedal and Wright, Section 18.3). On by
+  /// default. When the full QP step s fails the Armijo test and the penalty term grew there
+  /// (the constraints curve away from their linearization: the Maratos effect, and the crawl
+  /// of optimal-control problems whose path constraints are active at many grid points), the
+  /// QP is solved once more with c(x + s) - A s in place of c(x) and its step is tried with
+  /// the prediction of s, before backtracking along s. Skipped for elastic steps, when the
+  /// line search has fewer than three trials, and when the correction is longer than half of
+  /// s (then the curvature is no local effect). Costs one QP and one f/c evaluation per try;
+  /// false gives Kraft's line search.
+  bool second_order_correction = true;
   /// Hessian resets (B = I) allowed before the relaxed convergence test decides, >= 1. The
   /// initial B = I counts (Kraft: 5).
   int max_hessian_resets = 5;

@@ -47,6 +47,7 @@ struct SlsqpSummary {
   int finite_difference_evaluations = 0;  ///< extra f/c evaluations of minimize()'s differences
   int hessian_resets = 0;                 ///< B = I resets, the initial one included
   int elastic_iterations = 0;             ///< iterations whose step came from the elastic QP
+  int second_order_corrections = 0;       ///< corrected full steps tried (each one f/c evaluation)
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< f at x
   /// max_j of |c_j| (equalities) and max(0, -c_j) (inequalities) at x (the max norm used
   /// throughout: records, feasibility_tolerance)
