@@ -2,7 +2,9 @@
 // Single shooting stays bit-identical through the multiple-shooting refactor: the x, the
 // objective and the iteration count of a few solves are compared hex-exact with
 // tests/ocp/data/single_shooting_reference.txt, which the build before the refactor wrote
-// (TOMP_RECORD_SINGLE_SHOOTING=<file> rewrites it; only for a deliberate change of results).
+// (TOMP_RECORD_SINGLE_SHOOTING=<file> rewrites it; only for a deliberate change of results:
+// it was rewritten once since, for the trust box on free times and SLSQP's second-order
+// correction, which change the iterates by design).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
