@@ -2,7 +2,9 @@
 // The optimal-control suite of issue 9: every problem file of tests/data (the shared
 // benchmark files) and tests/data/robustness (the failure-class reproducers), each with its
 // own [options] and exact gradients where possible, plus the brachistochrone of Kraft (1994)
-// with and without its state constraint. One line per problem: status, objective against the
+// with and without its state constraint and the Manutec r3 robot (Kraft 1994, Section 4.2)
+// at 11 and 21 knots, with and without its speed limits, from the cold guess. One line per
+// problem: status, objective against the
 // file's verified reference, iterations (elastic ones), evaluations, time; then "N of M
 // within tolerance" and the goal "no problem above 150 iterations".
 // Usage: ocp_suite [--smoke] [--log PREFIX] [directory ...] (default: the source tree's
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "examples/brachistochrone.hpp"
+#include "examples/manutec_r3.hpp"
 #include "tomp/loader/problem_file.hpp"
 
 namespace {
@@ -101,6 +104,25 @@ int main(int argc, char** argv) {
     entry.reference = constrained ? 1.795243 : std::sqrt(std::numbers::pi);
     entry.tolerance = 1e-5;
     entries.push_back(std::move(entry));
+  }
+
+  // The robot from u = 0, tf = 1 with the paper's settings. References: at 11 knots those of
+  // examples/manutec-r3{,-constrained}.toml (an independent implementation of the same
+  // discretization); at 21 knots tomp's own converged values (docs/examples.md, load study,
+  // L = 0), as no independent value exists. The issue's goals: constrained tf <= 0.8236 in
+  // <= 60 iterations at 11 knots, tf <= 0.8200 in <= 80 at 21; unconstrained <= 50 at 11.
+  if (!smoke) {
+    for (const int knots : {11, 21}) {
+      for (const bool constrained : {false, true}) {
+        Entry entry{fmt::format("manutec-r3{}-{}", constrained ? "-constrained" : "", knots),
+                    tomp::examples::make_manutec_r3({.constrained = constrained, .knots = knots}),
+                    tomp::examples::manutec_r3_options()};
+        entry.reference =
+            knots == 11 ? (constrained ? 0.8235 : 0.5977) : (constrained ? 0.8199 : 0.5931);
+        entry.tolerance = 1e-3;
+        entries.push_back(std::move(entry));
+      }
+    }
   }
 
   fmt::print("{:<40} {:>18} {:>14} {:>14} {:>9} {:>9} {:>6} {:>6} {:>9}\n",
