@@ -28,15 +28,7 @@ struct Row {
 };
 
 Row run(const HsProblem& p, tomp::nlp::NlpSolver solver, int repetitions) {
-  tomp::nlp::NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
-  q.functions = [&p](const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
-    p.functions(x, f, c);
-    return true;
-  };
-  q.gradients = [&p](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& a) {
-    p.gradients(x, g, a);
-    return true;
-  };
+  const tomp::nlp::NlpProblem q = tomp::testing::nlp_problem_of(p);
   const tomp::nlp::SolverOptions options{.solver = solver};
   std::vector<double> times;
   Row row;

@@ -32,15 +32,7 @@ struct Row {
 };
 
 Row run_tomp(const HsProblem& p) {
-  tomp::nlp::NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
-  q.functions = [&p](const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
-    p.functions(x, f, c);
-    return true;
-  };
-  q.gradients = [&p](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& a) {
-    p.gradients(x, g, a);
-    return true;
-  };
+  const tomp::nlp::NlpProblem q = tomp::testing::nlp_problem_of(p);
   const auto s = tomp::nlp::minimize(q, p.x0, tomp::nlp::SlsqpOptions{});
   Row row;
   row.status = std::string(tomp::nlp::to_string(s.status));

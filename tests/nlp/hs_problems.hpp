@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tomp/nlp/problem.hpp"
+
 namespace tomp::testing {
 
 /// One HS test problem: dimensions, bounds, start, optimum and callables.
@@ -764,6 +766,23 @@ inline double hs_max_violation(const HsProblem& p, const Eigen::VectorXd& c) {
   for (Eigen::Index j = 0; j < c.size(); ++j)
     worst = std::max(worst, j < p.num_equalities ? std::abs(c(j)) : std::max(0.0, -c(j)));
   return worst;
+}
+
+/// The problem as an nlp::NlpProblem (its functions always evaluate); without
+/// exact_gradients, no gradients callable (finite differences in minimize()).
+inline nlp::NlpProblem nlp_problem_of(const HsProblem& p, bool exact_gradients = true) {
+  nlp::NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
+  q.functions = [p](const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c) {
+    p.functions(x, f, c);
+    return true;
+  };
+  if (exact_gradients) {
+    q.gradients = [p](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& a) {
+      p.gradients(x, g, a);
+      return true;
+    };
+  }
+  return q;
 }
 
 }  // namespace tomp::testing

@@ -24,6 +24,7 @@ using tomp::nlp::NlpSolver;
 using tomp::nlp::SolverOptions;
 using tomp::nlp::SolverStatus;
 using tomp::nlp::detail::IpoptOutcomeKind;
+using tomp::testing::nlp_problem_of;
 using V = Eigen::VectorXd;
 using M = Eigen::MatrixXd;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -40,21 +41,6 @@ class Ipopt : public ::testing::Test {
     if (!tomp::nlp::is_available(NlpSolver::kIpopt)) GTEST_SKIP() << "built without IPOPT";
   }
 };
-
-NlpProblem from_hs(const tomp::testing::HsProblem& p, bool exact = true) {
-  NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
-  q.functions = [p](const V& x, double& f, V& c) {
-    p.functions(x, f, c);
-    return true;
-  };
-  if (exact) {
-    q.gradients = [p](const V& x, V& g, M& a) {
-      p.gradients(x, g, a);
-      return true;
-    };
-  }
-  return q;
-}
 
 // --- The map of IPOPT's return codes ---------------------------------------------------
 
@@ -390,7 +376,7 @@ class IpoptHs : public ::testing::TestWithParam<tomp::testing::HsProblem> {
 
 TEST_P(IpoptHs, ReachesTheOptimum) {
   const auto& p = GetParam();
-  const auto summary = tomp::nlp::minimize(from_hs(p), p.x0, ipopt_options());
+  const auto summary = tomp::nlp::minimize(nlp_problem_of(p), p.x0, ipopt_options());
   double f = 0.0;
   V c(p.m());
   p.functions(summary.x, f, c);

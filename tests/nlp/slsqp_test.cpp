@@ -26,24 +26,12 @@ using tomp::nlp::Request;
 using tomp::nlp::Slsqp;
 using tomp::nlp::SlsqpOptions;
 using tomp::nlp::SlsqpStatus;
+using tomp::testing::nlp_problem_of;
 using V = Eigen::VectorXd;
 using M = Eigen::MatrixXd;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-NlpProblem from_hs(const tomp::testing::HsProblem& p) {
-  NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
-  q.functions = [p](const V& x, double& f, V& c) {
-    p.functions(x, f, c);
-    return true;
-  };
-  q.gradients = [p](const V& x, V& g, M& a) {
-    p.gradients(x, g, a);
-    return true;
-  };
-  return q;
-}
 
 tomp::testing::HsProblem hs(const std::string& name) {
   for (auto& p : tomp::testing::hs_problems())
@@ -178,7 +166,7 @@ TEST(SlsqpSummary, StatusNamesAreDistinctAndReportsReadable) {
   for (int s = 0; s <= static_cast<int>(SlsqpStatus::kUnbounded); ++s)
     names.insert(std::string(tomp::nlp::to_string(static_cast<SlsqpStatus>(s))));
   EXPECT_EQ(names.size(), static_cast<std::size_t>(SlsqpStatus::kUnbounded) + 1);
-  const auto summary = minimize(from_hs(hs("HS35")), hs("HS35").x0);
+  const auto summary = minimize(nlp_problem_of(hs("HS35")), hs("HS35").x0);
   EXPECT_EQ(summary.brief_report().find('\n'), std::string::npos);
   EXPECT_THAT(summary.brief_report(), HasSubstr("Converged"));
   EXPECT_THAT(summary.full_report(), HasSubstr(summary.message));
@@ -192,7 +180,7 @@ TEST(SlsqpSummary, CallbackSeesEveryIteration) {
   std::vector<tomp::nlp::IterationRecord> seen;
   SlsqpOptions options;
   options.callback = [&seen](const tomp::nlp::IterationRecord& r) { seen.push_back(r); };
-  const auto summary = minimize(from_hs(hs("HS14")), hs("HS14").x0, options);
+  const auto summary = minimize(nlp_problem_of(hs("HS14")), hs("HS14").x0, options);
   ASSERT_EQ(summary.status, SlsqpStatus::kConverged);
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.size(), summary.records.size());
@@ -520,7 +508,7 @@ TEST(SlsqpWeakness, LargeObjectivesConvergeAndScaledConstraintsAreSatisfied) {
 TEST(SlsqpWeakness, SlightlyInaccurateGradientsStillConverge) {
   for (const char* name : {"HS14", "HS35", "HS65", "HS113"}) {
     const auto p = hs(name);
-    NlpProblem q = from_hs(p);
+    NlpProblem q = nlp_problem_of(p);
     q.gradients = [p](const V& x, V& g, M& a) {
       p.gradients(x, g, a);
       // Deterministic relative error of about 1e-7 (finite-difference quality).
@@ -539,9 +527,9 @@ TEST(SlsqpWeakness, SlightlyInaccurateGradientsStillConverge) {
 
 TEST(SlsqpWeakness, QpIterationLimitHasItsOwnStatus) {
   const auto p = hs("HS118");
-  const auto summary = minimize(from_hs(p), p.x0, {.nnls_max_iterations = 1});
+  const auto summary = minimize(nlp_problem_of(p), p.x0, {.nnls_max_iterations = 1});
   EXPECT_EQ(summary.status, SlsqpStatus::kQpIterationLimit) << summary.message;
-  const auto fine = minimize(from_hs(p), p.x0);  // the default limit is large enough
+  const auto fine = minimize(nlp_problem_of(p), p.x0);  // the default limit is large enough
   EXPECT_EQ(fine.status, SlsqpStatus::kConverged);
 }
 
@@ -549,7 +537,7 @@ TEST(SlsqpWeakness, QpIterationLimitHasItsOwnStatus) {
 
 TEST(SlsqpWeakness, IterationLimitIsReportedWithSeparateCounters) {
   const auto p = hs("HS1u");
-  const auto summary = minimize(from_hs(p), p.x0, {.max_iterations = 3});
+  const auto summary = minimize(nlp_problem_of(p), p.x0, {.max_iterations = 3});
   EXPECT_EQ(summary.status, SlsqpStatus::kIterationLimit);
   EXPECT_EQ(summary.iterations, 3);
   EXPECT_GE(summary.function_evaluations, 4);  // start + at least one trial per iteration
@@ -564,7 +552,7 @@ TEST(SlsqpWeakness, FlatObjectiveIsNotStoppedAtANonStationaryPoint) {
   // HS3: the QP step in x1 is tiny from the start (gradient 2e-4); the absolute test of
   // Kraft's code stops at f ~ 1e-3. The KKT check keeps iterating until f ~ 0.
   const auto p = hs("HS3");
-  const auto summary = minimize(from_hs(p), p.x0);
+  const auto summary = minimize(nlp_problem_of(p), p.x0);
   EXPECT_EQ(summary.status, SlsqpStatus::kConverged);
   EXPECT_LT(summary.objective, 1e-6);
   EXPECT_LT(summary.kkt_measure, SlsqpOptions{}.kkt_tolerance);
@@ -574,7 +562,7 @@ TEST(SlsqpWeakness, StartingAtTheSolutionConvergesImmediately) {
   const auto p = hs("HS28");
   V x_star(3);
   x_star << 0.5, -0.5, 0.5;
-  const auto summary = minimize(from_hs(p), x_star);
+  const auto summary = minimize(nlp_problem_of(p), x_star);
   EXPECT_EQ(summary.status, SlsqpStatus::kConverged);
   EXPECT_EQ(summary.iterations, 1);
   EXPECT_EQ(summary.function_evaluations, 1);

@@ -20,21 +20,9 @@ using tomp::nlp::NlpProblem;
 using tomp::nlp::NlpSolver;
 using tomp::nlp::SlsqpStatus;
 using tomp::nlp::SolverStatus;
+using tomp::testing::nlp_problem_of;
 using V = Eigen::VectorXd;
 using M = Eigen::MatrixXd;
-
-NlpProblem from_hs(const tomp::testing::HsProblem& p) {
-  NlpProblem q{p.n, p.num_equalities, p.num_inequalities, p.lower, p.upper, {}, {}};
-  q.functions = [p](const V& x, double& f, V& c) {
-    p.functions(x, f, c);
-    return true;
-  };
-  q.gradients = [p](const V& x, V& g, M& a) {
-    p.gradients(x, g, a);
-    return true;
-  };
-  return q;
-}
 
 bool bitwise_equal(const V& a, const V& b) {
   if (a.size() != b.size()) return false;
@@ -120,7 +108,7 @@ TEST_P(SlsqpBehindTheInterface, IsBitIdenticalToTheReverseCommunicationSolver) {
   int callbacks = 0;
   options.common.callback = [&](const tomp::nlp::IterationRecord&) { ++callbacks; };
   const auto reference = by_hand(p, options.common);
-  const auto summary = tomp::nlp::make_solver(options)->solve(from_hs(p), p.x0);
+  const auto summary = tomp::nlp::make_solver(options)->solve(nlp_problem_of(p), p.x0);
   EXPECT_EQ(summary.solver, NlpSolver::kSlsqp);
   EXPECT_EQ(summary.status, tomp::nlp::status_of(reference.status));
   EXPECT_EQ(summary.backend_status, tomp::nlp::to_string(reference.status));
@@ -137,9 +125,9 @@ TEST_P(SlsqpBehindTheInterface, IsBitIdenticalToTheReverseCommunicationSolver) {
   EXPECT_EQ(summary.records.size(), reference.records.size());
   EXPECT_EQ(callbacks, 2 * static_cast<int>(reference.records.size()));
   // minimize() with either kind of options is the same solve too.
-  const auto through_minimize = tomp::nlp::minimize(from_hs(p), p.x0, options);
+  const auto through_minimize = tomp::nlp::minimize(nlp_problem_of(p), p.x0, options);
   EXPECT_TRUE(bitwise_equal(through_minimize.x, reference.x)) << p.name;
-  const auto slsqp_minimize = tomp::nlp::minimize(from_hs(p), p.x0, options.common);
+  const auto slsqp_minimize = tomp::nlp::minimize(nlp_problem_of(p), p.x0, options.common);
   EXPECT_TRUE(bitwise_equal(slsqp_minimize.x, reference.x)) << p.name;
 }
 
