@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_support.hpp"
+#include "tests/scratch_folder.hpp"
 
 namespace tomp::cli {
 namespace {
@@ -20,13 +21,7 @@ using Json = nlohmann::json;
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    scratch_ = fs::temp_directory_path() /
-               (std::string("tomp_cli_test_") +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
+  void SetUp() override { scratch_ = tomp::testing::fresh_scratch_folder("tomp_cli"); }
   void TearDown() override { fs::remove_all(scratch_); }
 
   testing::Run tomp(const std::vector<std::string>& arguments, const std::string& env = "") {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_support.hpp"
+#include "tests/scratch_folder.hpp"
 
 namespace tomp::cli {
 namespace {
@@ -25,13 +26,7 @@ using Json = nlohmann::json;
 
 class CliInterrupt : public ::testing::Test {
  protected:
-  void SetUp() override {
-    scratch_ = fs::temp_directory_path() /
-               (std::string("tomp_interrupt_test_") +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
+  void SetUp() override { scratch_ = tomp::testing::fresh_scratch_folder("tomp_interrupt"); }
   void TearDown() override { fs::remove_all(scratch_); }
 
   std::string path(const std::string& name) const { return (scratch_ / name).string(); }

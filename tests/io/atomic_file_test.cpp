@@ -10,6 +10,8 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/scratch_folder.hpp"
+
 namespace tomp::io {
 namespace {
 
@@ -17,13 +19,7 @@ namespace fs = std::filesystem;
 
 class AtomicFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() /
-              ("tomp_atomic_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
+  void SetUp() override { folder_ = tomp::testing::fresh_scratch_folder("tomp_atomic"); }
   void TearDown() override { fs::remove_all(folder_); }
 
   static std::string read(const fs::path& path) {

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "tests/io/solved_brachistochrone.hpp"
+#include "tests/scratch_folder.hpp"
 #include "tomp/io/atomic_file.hpp"
 
 namespace tomp::io {
@@ -91,11 +92,7 @@ TEST(PlotFormat, ByExtension) {
 
 class RenderPlot : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / "tomp_render_plot_test";
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
+  void SetUp() override { folder_ = tomp::testing::fresh_scratch_folder("tomp_render_plot"); }
   void TearDown() override { fs::remove_all(folder_); }
   fs::path folder_;
 };
