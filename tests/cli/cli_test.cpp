@@ -57,11 +57,11 @@ TEST_F(Cli, EveryExampleSolvesToItsReference) {
     EXPECT_TRUE(run.err.empty()) << name << ": --quiet leaves stderr empty, got " << run.err;
     ASSERT_TRUE(fs::exists(json)) << name;
     const auto result = json_of(json);
-    EXPECT_EQ(result["status"], "converged") << name;
+    EXPECT_EQ(result.at("status"), "converged") << name;
     ASSERT_TRUE(result.contains("reference")) << name << " has no [reference]: its known value";
     const double error =
-        result["objective"].get<double>() - result["reference"]["objective"].get<double>();
-    EXPECT_LE(std::abs(error), result["reference"]["tolerance"].get<double>()) << name;
+        result.at("objective").get<double>() - result.at("reference").at("objective").get<double>();
+    EXPECT_LE(std::abs(error), result.at("reference").at("tolerance").get<double>()) << name;
     EXPECT_NE(run.out.find("within tolerance"), std::string::npos) << name << "\n" << run.out;
   }
   EXPECT_GE(examples, 3);
@@ -75,7 +75,7 @@ TEST_F(Cli, IterationLogOnStderrSummaryOnStdout) {
   EXPECT_NE(run.err.find("kkt"), std::string::npos);
   const auto json = path("b.json");
   const auto with_json = tomp({"solve", "examples/brachistochrone.toml", "--json", json});
-  const int iterations = json_of(json)["iterations"].get<int>();
+  const int iterations = json_of(json).at("iterations").get<int>();
   int log_lines = 0;
   std::istringstream lines(with_json.err);
   for (std::string line; std::getline(lines, line);) {
@@ -117,24 +117,24 @@ TEST_F(Cli, OcpJsonHasEveryFieldOfTheContract) {
                             "check"}) {
     EXPECT_TRUE(r.contains(field)) << field;
   }
-  EXPECT_EQ(r["kind"], "ocp");
-  EXPECT_EQ(r["tomp_version"], TOMP_VERSION);
+  EXPECT_EQ(r.at("kind"), "ocp");
+  EXPECT_EQ(r.at("tomp_version"), TOMP_VERSION);
   for (const auto* field : {"functions", "gradients", "rhs"}) {
-    EXPECT_TRUE(r["evaluations"][field].is_number_integer()) << field;
+    EXPECT_TRUE(r.at("evaluations").at(field).is_number_integer()) << field;
   }
-  EXPECT_TRUE(r["parameters"]["tB"].is_number());
-  EXPECT_EQ(r["controls_knots"]["theta"]["t"].size(), 21u);
-  EXPECT_EQ(r["controls_knots"]["theta"]["value"].size(), 21u);
-  const auto& trajectory = r["trajectory"];
-  const auto points = trajectory["t"].size();
+  EXPECT_TRUE(r.at("parameters").at("tB").is_number());
+  EXPECT_EQ(r.at("controls_knots").at("theta").at("t").size(), 21u);
+  EXPECT_EQ(r.at("controls_knots").at("theta").at("value").size(), 21u);
+  const auto& trajectory = r.at("trajectory");
+  const auto points = trajectory.at("t").size();
   EXPECT_GE(points, 201u);
   for (const auto* state : {"x", "y", "v"}) {
-    EXPECT_EQ(trajectory["states"][state].size(), points) << state;
+    EXPECT_EQ(trajectory.at("states").at(state).size(), points) << state;
   }
-  EXPECT_EQ(trajectory["controls"]["theta"].size(), points);
-  EXPECT_TRUE(r["reference"]["objective"].is_number());
-  EXPECT_TRUE(r["reference"]["tolerance"].is_number());
-  EXPECT_TRUE(r["check"]["done"].get<bool>());
+  EXPECT_EQ(trajectory.at("controls").at("theta").size(), points);
+  EXPECT_TRUE(r.at("reference").at("objective").is_number());
+  EXPECT_TRUE(r.at("reference").at("tolerance").is_number());
+  EXPECT_TRUE(r.at("check").at("done").get<bool>());
 }
 
 TEST_F(Cli, NlpJsonHasVariablesByName) {
@@ -155,9 +155,9 @@ TEST_F(Cli, NlpJsonHasVariablesByName) {
                             "variables"}) {
     EXPECT_TRUE(r.contains(field)) << field;
   }
-  EXPECT_EQ(r["kind"], "nlp");
-  EXPECT_EQ(r["variables"].size(), 3u);
-  EXPECT_NEAR(r["objective"].get<double>(), 0.9535288567, 1e-8);
+  EXPECT_EQ(r.at("kind"), "nlp");
+  EXPECT_EQ(r.at("variables").size(), 3u);
+  EXPECT_NEAR(r.at("objective").get<double>(), 0.9535288567, 1e-8);
 }
 
 TEST_F(Cli, CsvHasTheTrajectory) {
@@ -169,7 +169,7 @@ TEST_F(Cli, CsvHasTheTrajectory) {
   const auto text = testing::read_file(csv);
   EXPECT_EQ(text.substr(0, text.find('\n')), "t,x,y,v,theta");
   const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
-  EXPECT_EQ(rows, json_of(json)["trajectory"]["t"].size());
+  EXPECT_EQ(rows, json_of(json).at("trajectory").at("t").size());
 }
 
 TEST_F(Cli, PlotWritesAnSvg) {
@@ -190,8 +190,8 @@ TEST_F(Cli, SetOverridesAConstant) {
   const auto run =
       tomp({"solve", "examples/brachistochrone.toml", "--set", "g=4", "--json", four, "-q"});
   ASSERT_EQ(run.status, 0) << run.err;
-  const double t1 = json_of(one)["parameters"]["tB"].get<double>();
-  const double t4 = json_of(four)["parameters"]["tB"].get<double>();
+  const double t1 = json_of(one).at("parameters").at("tB").get<double>();
+  const double t4 = json_of(four).at("parameters").at("tB").get<double>();
   EXPECT_NEAR(t4, t1 / 2.0, 1e-5);
 }
 
@@ -208,8 +208,8 @@ TEST_F(Cli, SetOverridesOptions) {
                          "-q"});
   ASSERT_EQ(run.status, 0) << run.err;
   const auto r = json_of(json);
-  EXPECT_EQ(r["gradient_method"], "forward");
-  EXPECT_LT(r["trajectory"]["t"].size(), 201u) << "fewer output points than the default";
+  EXPECT_EQ(r.at("gradient_method"), "forward");
+  EXPECT_LT(r.at("trajectory").at("t").size(), 201u) << "fewer output points than the default";
 }
 
 TEST_F(Cli, NotConvergedIsExitOneWithAResultFile) {
@@ -224,8 +224,8 @@ TEST_F(Cli, NotConvergedIsExitOneWithAResultFile) {
   EXPECT_EQ(run.status, 1) << run.out << run.err;
   ASSERT_TRUE(fs::exists(json)) << "a solve that ran always writes its result";
   const auto r = json_of(json);
-  EXPECT_EQ(r["status"], "iteration_limit");
-  EXPECT_EQ(r["iterations"], 1);
+  EXPECT_EQ(r.at("status"), "iteration_limit");
+  EXPECT_EQ(r.at("iterations"), 1);
 }
 
 TEST_F(Cli, FailureAtTheStartIsExitOneWithAResultAndNoPlot) {
@@ -250,8 +250,8 @@ mayer = "final(x)"
   EXPECT_EQ(run.status, 1) << run.out << run.err;
   EXPECT_EQ(testing::read_file(csv), "t,x,u\n") << "the header, no rows";
   ASSERT_TRUE(fs::exists(json));
-  EXPECT_EQ(json_of(json)["status"], "numerical_error");
-  EXPECT_TRUE(json_of(json)["objective"].is_null());
+  EXPECT_EQ(json_of(json).at("status"), "numerical_error");
+  EXPECT_TRUE(json_of(json).at("objective").is_null());
   EXPECT_FALSE(fs::exists(svg));
   EXPECT_NE(run.err.find("no trajectory"), std::string::npos) << run.err;
 }

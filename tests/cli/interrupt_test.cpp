@@ -94,7 +94,7 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   const auto full = run_tomp({"solve", file, "--json", full_json, "--quiet"}, scratch_);
   ASSERT_EQ(full.status, 0) << full.out << full.err;
   const auto converged = Json::parse(read_file(full_json));
-  const int full_iterations = converged["iterations"].get<int>();
+  const int full_iterations = converged.at("iterations").get<int>();
   ASSERT_GT(full_iterations, 60) << "the problem must run long enough to be interrupted";
 
   const auto json = path("interrupted.json");
@@ -104,11 +104,11 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   EXPECT_NE(err.find("SIGINT received"), std::string::npos) << err;
   ASSERT_TRUE(fs::exists(json)) << err;
   const auto result = Json::parse(read_file(json));  // throws on a half-written file
-  EXPECT_EQ(result["status"], "interrupted");
-  const int iterations = result["iterations"].get<int>();
+  EXPECT_EQ(result.at("status"), "interrupted");
+  const int iterations = result.at("iterations").get<int>();
   EXPECT_GE(iterations, 19) << "stopped only after the log showed 19 iterations";
   EXPECT_LT(iterations, full_iterations) << "stopped before the end";
-  EXPECT_TRUE(std::isfinite(result["objective"].get<double>()));
+  EXPECT_TRUE(std::isfinite(result.at("objective").get<double>()));
   // at(): a missing key is an exception, not the undefined behaviour of const operator[]
   // (which once read "time" instead of "t" and passed or failed by chance).
   EXPECT_EQ(result.at("trajectory").at("t").size(), converged.at("trajectory").at("t").size())
@@ -125,19 +125,19 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   // uninterrupted solve within the file's tolerance (the quasi-Newton matrix starts afresh, so
   // the path, and the last digits, differ).
   const auto checkpoint = Json::parse(read_file(path("checkpoint.json")));
-  EXPECT_EQ(checkpoint["iteration"].get<int>(), iterations);
-  EXPECT_EQ(checkpoint["objective"].get<double>(), result["objective"].get<double>());
+  EXPECT_EQ(checkpoint.at("iteration").get<int>(), iterations);
+  EXPECT_EQ(checkpoint.at("objective").get<double>(), result.at("objective").get<double>());
   const auto resumed_json = path("resumed.json");
   const auto resumed = run_tomp(
       {"solve", file, "--json", resumed_json, "--resume", path("checkpoint.json"), "--quiet"},
       scratch_);
   ASSERT_EQ(resumed.status, 0) << resumed.out << resumed.err;
   const auto final_result = Json::parse(read_file(resumed_json));
-  EXPECT_EQ(final_result["status"], "converged");
-  EXPECT_LT(final_result["iterations"].get<int>(), full_iterations) << "it did not start over";
-  EXPECT_NEAR(final_result["objective"].get<double>(),
-              converged["objective"].get<double>(),
-              converged["reference"]["tolerance"].get<double>());
+  EXPECT_EQ(final_result.at("status"), "converged");
+  EXPECT_LT(final_result.at("iterations").get<int>(), full_iterations) << "it did not start over";
+  EXPECT_NEAR(final_result.at("objective").get<double>(),
+              converged.at("objective").get<double>(),
+              converged.at("reference").at("tolerance").get<double>());
 }
 
 TEST_F(CliInterrupt, CheckpointOfAnotherProblemIsAnInputError) {
@@ -166,7 +166,7 @@ TEST_F(CliInterrupt, SigtermIsHandledLikeSigint) {
   const auto err = read_file(path("stderr.txt"));
   EXPECT_EQ(status, 130) << err;
   EXPECT_NE(err.find("SIGTERM received"), std::string::npos) << err;
-  EXPECT_EQ(Json::parse(read_file(json))["status"], "interrupted");
+  EXPECT_EQ(Json::parse(read_file(json)).at("status"), "interrupted");
 }
 
 TEST_F(CliInterrupt, BenchStopsAtTheNextIterateAndPrintsTheTally) {

@@ -47,41 +47,42 @@ TEST(OcpResultJson, HasEveryFieldOfTheContractInOrder) {
 TEST(OcpResultJson, ValuesComeFromTheSolution) {
   const auto& solution = testing::solved_brachistochrone().solution;
   const auto parsed = json::parse(ocp_result_json(solution, {.title = "brach"}));
-  EXPECT_EQ(parsed["tomp_version"], kVersion);
-  EXPECT_EQ(parsed["title"], "brach");
-  EXPECT_EQ(parsed["kind"], "ocp");
-  EXPECT_EQ(parsed["status"], "converged");
-  EXPECT_EQ(parsed["message"], solution.message);
-  EXPECT_DOUBLE_EQ(parsed["objective"].get<double>(), solution.objective);
-  EXPECT_EQ(parsed["iterations"], solution.iterations);
-  EXPECT_EQ(parsed["evaluations"]["functions"], solution.function_evaluations);
-  EXPECT_EQ(parsed["evaluations"]["gradients"], solution.gradient_evaluations);
-  EXPECT_EQ(parsed["evaluations"]["rhs"], solution.rhs_evaluations);
-  EXPECT_GT(parsed["evaluations"]["rhs"].get<long>(), 0);
-  EXPECT_DOUBLE_EQ(parsed["max_constraint_violation"].get<double>(),
+  EXPECT_EQ(parsed.at("tomp_version"), kVersion);
+  EXPECT_EQ(parsed.at("title"), "brach");
+  EXPECT_EQ(parsed.at("kind"), "ocp");
+  EXPECT_EQ(parsed.at("status"), "converged");
+  EXPECT_EQ(parsed.at("message"), solution.message);
+  EXPECT_DOUBLE_EQ(parsed.at("objective").get<double>(), solution.objective);
+  EXPECT_EQ(parsed.at("iterations"), solution.iterations);
+  EXPECT_EQ(parsed.at("evaluations").at("functions"), solution.function_evaluations);
+  EXPECT_EQ(parsed.at("evaluations").at("gradients"), solution.gradient_evaluations);
+  EXPECT_EQ(parsed.at("evaluations").at("rhs"), solution.rhs_evaluations);
+  EXPECT_GT(parsed.at("evaluations").at("rhs").get<long>(), 0);
+  EXPECT_DOUBLE_EQ(parsed.at("max_constraint_violation").get<double>(),
                    solution.max_constraint_violation);
-  EXPECT_DOUBLE_EQ(parsed["solve_time_s"].get<double>(), solution.solve_seconds);
-  EXPECT_DOUBLE_EQ(parsed["parameters"]["tB"].get<double>(), solution.parameter("tB"));
-  EXPECT_TRUE(parsed["initial_states"].is_object());
-  EXPECT_TRUE(parsed["initial_states"].empty()) << "the brachistochrone has no free initial state";
+  EXPECT_DOUBLE_EQ(parsed.at("solve_time_s").get<double>(), solution.solve_seconds);
+  EXPECT_DOUBLE_EQ(parsed.at("parameters").at("tB").get<double>(), solution.parameter("tB"));
+  EXPECT_TRUE(parsed.at("initial_states").is_object());
+  EXPECT_TRUE(parsed.at("initial_states").empty())
+      << "the brachistochrone has no free initial state";
 
   const auto& theta = solution.controls.at(0);
-  const auto& knots = parsed["controls_knots"]["theta"];
-  EXPECT_EQ(knots["t"].get<std::vector<double>>(), theta.knot_times);
-  EXPECT_EQ(knots["value"].get<std::vector<double>>(), theta.values);
-  EXPECT_EQ(knots["t"].size(), 21u);
+  const auto& knots = parsed.at("controls_knots").at("theta");
+  EXPECT_EQ(knots.at("t").get<std::vector<double>>(), theta.knot_times);
+  EXPECT_EQ(knots.at("value").get<std::vector<double>>(), theta.values);
+  EXPECT_EQ(knots.at("t").size(), 21u);
 
-  const auto& trajectory = parsed["trajectory"];
-  EXPECT_EQ(trajectory["t"].get<std::vector<double>>(), solution.trajectory.time);
+  const auto& trajectory = parsed.at("trajectory");
+  EXPECT_EQ(trajectory.at("t").get<std::vector<double>>(), solution.trajectory.time);
   for (const auto* name : {"x", "y", "v"}) {
-    ASSERT_TRUE(trajectory["states"].contains(name)) << name;
-    EXPECT_EQ(trajectory["states"][name].size(), solution.trajectory.time.size());
+    ASSERT_TRUE(trajectory.at("states").contains(name)) << name;
+    EXPECT_EQ(trajectory.at("states").at(name).size(), solution.trajectory.time.size());
   }
-  EXPECT_DOUBLE_EQ(trajectory["states"]["x"].back().get<double>(),
+  EXPECT_DOUBLE_EQ(trajectory.at("states").at("x").back().get<double>(),
                    solution.trajectory.states(0, solution.trajectory.states.cols() - 1));
-  EXPECT_EQ(trajectory["controls"]["theta"].size(), solution.trajectory.time.size());
-  EXPECT_TRUE(parsed["check"]["done"].get<bool>());
-  EXPECT_DOUBLE_EQ(parsed["check"]["objective_drift"].get<double>(),
+  EXPECT_EQ(trajectory.at("controls").at("theta").size(), solution.trajectory.time.size());
+  EXPECT_TRUE(parsed.at("check").at("done").get<bool>());
+  EXPECT_DOUBLE_EQ(parsed.at("check").at("objective_drift").get<double>(),
                    solution.check.objective_drift);
 }
 
@@ -89,13 +90,14 @@ TEST(OcpResultJson, ReferenceIsCopiedWithItsComparison) {
   const auto& solution = testing::solved_brachistochrone().solution;
   ResultContext context{.title = "t", .reference = ReferenceValue{1.7952, 1e-3}};
   const auto parsed = json::parse(ocp_result_json(solution, context));
-  EXPECT_DOUBLE_EQ(parsed["reference"]["objective"].get<double>(), 1.7952);
-  EXPECT_DOUBLE_EQ(parsed["reference"]["tolerance"].get<double>(), 1e-3);
-  EXPECT_DOUBLE_EQ(parsed["reference"]["error"].get<double>(), solution.objective - 1.7952);
-  EXPECT_EQ(parsed["reference"]["verdict"], "within");
+  EXPECT_DOUBLE_EQ(parsed.at("reference").at("objective").get<double>(), 1.7952);
+  EXPECT_DOUBLE_EQ(parsed.at("reference").at("tolerance").get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(parsed.at("reference").at("error").get<double>(), solution.objective - 1.7952);
+  EXPECT_EQ(parsed.at("reference").at("verdict"), "within");
 
   context.reference = ReferenceValue{1.5, 1e-3};  // the solve is worse than this
-  EXPECT_EQ(json::parse(ocp_result_json(solution, context))["reference"]["verdict"], "outside");
+  EXPECT_EQ(json::parse(ocp_result_json(solution, context)).at("reference").at("verdict"),
+            "outside");
 }
 
 TEST(OcpResultJson, StatusOfAnUnconvergedSolveAndNaNAsNull) {
@@ -103,8 +105,8 @@ TEST(OcpResultJson, StatusOfAnUnconvergedSolveAndNaNAsNull) {
   solution.status = ocp::SolveStatus::kIterationLimit;
   solution.objective = std::nan("");
   const auto parsed = json::parse(ocp_result_json(solution, {}));
-  EXPECT_EQ(parsed["status"], "iteration_limit");
-  EXPECT_TRUE(parsed["objective"].is_null());
+  EXPECT_EQ(parsed.at("status"), "iteration_limit");
+  EXPECT_TRUE(parsed.at("objective").is_null());
 }
 
 nlp::SlsqpSummary nlp_summary() {
@@ -130,16 +132,16 @@ TEST(NlpResultJson, VariablesByNameAndTheObjectiveAsStated) {
       nlp_result_json(nlp_summary(),
                       names,
                       {.title = "max", .maximize = true, .reference = ReferenceValue{0.5, 1e-6}}));
-  EXPECT_EQ(parsed["kind"], "nlp");
-  EXPECT_EQ(parsed["status"], "converged");
-  EXPECT_DOUBLE_EQ(parsed["objective"].get<double>(), 0.5) << "maximize: the maximum itself";
-  EXPECT_EQ(parsed["iterations"], 7);
-  EXPECT_EQ(parsed["evaluations"]["functions"], 11);
-  EXPECT_EQ(parsed["evaluations"]["gradients"], 8);
-  EXPECT_EQ(parsed["evaluations"]["rhs"], 0);
-  EXPECT_DOUBLE_EQ(parsed["variables"]["x1"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(parsed["variables"]["x2"].get<double>(), 2.0);
-  EXPECT_EQ(parsed["reference"]["verdict"], "within");
+  EXPECT_EQ(parsed.at("kind"), "nlp");
+  EXPECT_EQ(parsed.at("status"), "converged");
+  EXPECT_DOUBLE_EQ(parsed.at("objective").get<double>(), 0.5) << "maximize: the maximum itself";
+  EXPECT_EQ(parsed.at("iterations"), 7);
+  EXPECT_EQ(parsed.at("evaluations").at("functions"), 11);
+  EXPECT_EQ(parsed.at("evaluations").at("gradients"), 8);
+  EXPECT_EQ(parsed.at("evaluations").at("rhs"), 0);
+  EXPECT_DOUBLE_EQ(parsed.at("variables").at("x1").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(parsed.at("variables").at("x2").get<double>(), 2.0);
+  EXPECT_EQ(parsed.at("reference").at("verdict"), "within");
   EXPECT_EQ(parsed.count("trajectory"), 0u);
 }
 
@@ -149,13 +151,13 @@ TEST(NlpResultJson, StatusNamesAreTheContractsAndNamesMustMatch) {
   const std::vector<std::string> names = {"a", "b"};
   // The one mapping of ocp::solve_status_of (ocp/status.hpp): a QP failure is a subproblem
   // failure, for NLPs as for optimal control.
-  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "subproblem_failed");
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {})).at("status"), "subproblem_failed");
   summary.status = nlp::SlsqpStatus::kInterrupted;
-  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "interrupted");
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {})).at("status"), "interrupted");
   summary.status = nlp::SlsqpStatus::kUnbounded;
-  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "unbounded");
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {})).at("status"), "unbounded");
   summary.status = nlp::SlsqpStatus::kNonFiniteStart;
-  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {}))["status"], "numerical_error");
+  EXPECT_EQ(json::parse(nlp_result_json(summary, names, {})).at("status"), "numerical_error");
   const std::vector<std::string> one = {"a"};
   EXPECT_THROW(nlp_result_json(summary, one, {}), InvalidArgument);
 }
