@@ -16,17 +16,27 @@
 namespace tomp::cli {
 namespace {
 
-/// The iteration log shared by both kinds of problem, so a user sees one format.
+/// The iteration log shared by both kinds of problem, so a user sees one format. A
+/// multistart's log has a first column naming the start of each line (its starts may run
+/// on several threads at once).
 class IterationLog {
  public:
-  explicit IterationLog(std::ostream* out) : out_(out) {}
+  explicit IterationLog(std::ostream* out, bool multistart = false)
+      : out_(out), multistart_(multistart) {}
 
-  void line(int iteration, double objective, double violation, double step, double kkt, double t) {
+  void line(int iteration,
+            double objective,
+            double violation,
+            double step,
+            double kkt,
+            double t,
+            int start = 0) {
     if (out_ == nullptr) {
       return;
     }
     if (!header_written_) {
-      *out_ << fmt::format("{:>5} {:>18} {:>11} {:>9} {:>11} {:>9}\n",
+      *out_ << (multistart_ ? fmt::format("{:>5} ", "start") : std::string())
+            << fmt::format("{:>5} {:>18} {:>11} {:>9} {:>11} {:>9}\n",
                            "iter",
                            "objective",
                            "violation",
@@ -35,7 +45,8 @@ class IterationLog {
                            "time/s");
       header_written_ = true;
     }
-    *out_ << fmt::format("{:>5} {:>18.11g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}\n",
+    *out_ << (multistart_ ? fmt::format("{:>5} ", start) : std::string())
+          << fmt::format("{:>5} {:>18.11g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}\n",
                          iteration,
                          objective,
                          violation,
@@ -47,16 +58,18 @@ class IterationLog {
 
  private:
   std::ostream* out_;
+  bool multistart_ = false;
   bool header_written_ = false;
 };
 
 RunResult run_ocp(const loader::OcpFile& file, std::ostream* log, const IterateSink& sink) {
-  IterationLog logger(log);
+  IterationLog logger(log, file.options.starts > 1);
   ocp::SolveOptions options = file.options;
   options.log = nullptr;
   auto user_callback = options.callback;
   options.callback = [&](const ocp::IterationProgress& p) {
-    logger.line(p.iteration, p.objective, p.violation, p.step_length, p.kkt, p.elapsed_seconds);
+    logger.line(
+        p.iteration, p.objective, p.violation, p.step_length, p.kkt, p.elapsed_seconds, p.start);
     if (sink && p.x.size() > 0) {
       sink(p.iteration, p.objective, p.x);
     }

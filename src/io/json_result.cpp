@@ -128,6 +128,20 @@ std::string ocp_result_json(const ocp::Solution& solution, const ResultContext& 
 
   out["kkt"] = number(solution.kkt);
   out["gradient_method"] = solution.gradient_method;
+  if (!solution.starts.empty()) {
+    Json starts = Json::array();
+    for (const auto& s : solution.starts) {
+      starts.push_back(Json{{"start", s.start},
+                            {"status", ocp::to_string(s.status)},
+                            {"objective", number(s.objective)},
+                            {"max_constraint_violation", number(s.max_constraint_violation)},
+                            {"kkt", number(s.kkt)},
+                            {"iterations", s.iterations},
+                            {"solve_time_s", number(s.solve_seconds)}});
+    }
+    out["starts"] = std::move(starts);
+    out["best_start"] = solution.starts[static_cast<std::size_t>(solution.best_start)].start;
+  }
   out["time_interval"] = Json::array({number(solution.initial_time), number(solution.final_time)});
   out["check"] = check_json(solution.check);
   add_reference(

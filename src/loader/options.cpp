@@ -241,7 +241,7 @@ const std::vector<Entry>& entries() {
     add("threads",
         Type::kInteger,
         "1",
-        "threads for parallel derivative runs",
+        "threads for parallel derivative runs, or for the starts of a multistart",
         true,
         false,
         [](const OptionValue& v, detail::OptionTargets& o) {
@@ -257,16 +257,16 @@ const std::vector<Entry>& entries() {
     add("starts",
         Type::kInteger,
         "1",
-        "multistart (not available yet: only 1)",
+        "multistart: solves from the guess and N - 1 points spread over the bounds, on "
+        "`threads`; returns the best",
         true,
-        true,
-        [](const OptionValue& v, detail::OptionTargets&) {
-          if (auto e = at_least(v.integer, 1); !e.empty()) return e;
-          if (v.integer != 1) {
-            return std::string(
-                "not available yet (multistart is a later feature; only 1 is "
-                "accepted)");
-          }
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (auto e = in_range(
+                  v.integer, 1, ocp::SolveOptions::kMaxStarts, "each start is a whole solve");
+              !e.empty())
+            return e;
+          o.ocp->starts = to_int(v.integer);
           return std::string();
         });
     add("transcription",

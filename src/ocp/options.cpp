@@ -129,6 +129,9 @@ void SolveOptions::validate() const {
   if (threads < 1 || threads > kMaxThreads) {
     problems.push_back(fmt::format("threads = {} must be in [1, {}]", threads, kMaxThreads));
   }
+  if (starts < 1 || starts > kMaxStarts) {
+    problems.push_back(fmt::format("starts = {} must be in [1, {}]", starts, kMaxStarts));
+  }
   if (communication_points < 2) {
     problems.push_back(
         fmt::format("communication_points = {} must be at least 2", communication_points));

@@ -171,6 +171,29 @@ std::string Solution::full_report() const {
   out += fmt::format("gradient evaluations:     {} ({})\n", gradient_evaluations, gradient_method);
   out += fmt::format("rhs evaluations:          {}\n", rhs_evaluations);
   out += fmt::format("solve time:               {:.6f} s\n", solve_seconds);
+  if (!starts.empty()) {
+    out += fmt::format("starts:                   {} (the best: start {})\n",
+                       starts.size(),
+                       starts[static_cast<std::size_t>(best_start)].start);
+    out += fmt::format("  {:>5} {:<18} {:>16} {:>11} {:>11} {:>6} {:>9}\n",
+                       "start",
+                       "status",
+                       "objective",
+                       "violation",
+                       "kkt",
+                       "iter",
+                       "time/s");
+    for (const auto& s : starts) {
+      out += fmt::format("  {:>5} {:<18} {:>16.10g} {:>11.3e} {:>11.3e} {:>6} {:>9.3f}\n",
+                         s.start,
+                         to_string(s.status),
+                         s.objective,
+                         s.max_constraint_violation,
+                         s.kkt,
+                         s.iterations,
+                         s.solve_seconds);
+    }
+  }
   if (check.done) {
     out += check.report();
   }

@@ -15,6 +15,7 @@
 
 #include "check.hpp"
 #include "evaluator.hpp"
+#include "starts.hpp"
 #include "time_step.hpp"
 #include "tomp/error.hpp"
 #include "tomp/ocp/status.hpp"
@@ -153,10 +154,8 @@ DerivativeCheck compare_derivatives(const detail::Transcription& tr,
   return check;
 }
 
-}  // namespace
-
-Solution solve(const Problem& problem, const SolveOptions& options) {
-  options.validate();
+/// One solve from one start (options validated by the caller).
+Solution solve_one(const Problem& problem, const SolveOptions& options) {
   const auto start_time = Clock::now();
   const detail::Transcription tr(problem, options);
   const GradientMethod method = resolve(options.gradients, problem);
@@ -215,18 +214,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
     return options.callback(progress);
   };
 
-  if (options.start.size() != 0 && options.start.size() != tr.num_variables()) {
-    throw InvalidArgument(fmt::format(
-        "start: {} values, but the problem has {} NLP variables (a start vector of another "
-        "problem or grid?)",
-        options.start.size(),
-        tr.num_variables()));
-  }
-  if (options.start.size() != 0 && !options.start.allFinite()) {
-    throw InvalidArgument("start: contains NaN or Inf");
-  }
-  const Eigen::VectorXd start_point =
-      options.start.size() != 0 ? tr.to_scaled(options.start) : tr.guess();
+  const Eigen::VectorXd start_point = detail::start_point(tr, options);
   // The trust box on the free times (SolveOptions::time_step_ratio; SLSQP only).
   auto time_box = detail::time_step_bound(tr, options, start_point);
   nlp_options.step_bound_ratio = std::move(time_box.ratio);
@@ -283,6 +271,16 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
     solution.check = detail::check_solution(problem, tr, options, physical, solution.objective);
   }
   return solution;
+}
+
+}  // namespace
+
+Solution solve(const Problem& problem, const SolveOptions& options) {
+  options.validate();
+  if (options.starts > 1) {
+    return detail::solve_multistart(problem, options, solve_one);
+  }
+  return solve_one(problem, options);
 }
 
 Problem with_guess_from(const Problem& problem, const Solution& start) {

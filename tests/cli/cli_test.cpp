@@ -212,6 +212,29 @@ TEST_F(Cli, SetOverridesOptions) {
   EXPECT_LT(r.at("trajectory").at("t").size(), 201u) << "fewer output points than the default";
 }
 
+TEST_F(Cli, MultistartListsEveryStart) {
+  const auto json = path("starts.json");
+  const auto run = tomp({"solve",
+                         "examples/brachistochrone.toml",
+                         "--set",
+                         "starts=3",
+                         "--set",
+                         "threads=2",
+                         "--json",
+                         json});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("starts:                   3"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("start  iter"), std::string::npos) << "a column names the start";
+  EXPECT_NE(run.err.find("\n    3     1 "), std::string::npos) << run.err;
+  const auto r = json_of(json);
+  ASSERT_EQ(r.at("starts").size(), 3u);
+  EXPECT_EQ(r.at("starts").at(0).at("start"), 1);
+  const int best = r.at("best_start").get<int>();
+  ASSERT_GE(best, 1);
+  ASSERT_LE(best, 3);
+  EXPECT_EQ(r.at("starts").at(best - 1).at("objective"), r.at("objective"));
+}
+
 TEST_F(Cli, NotConvergedIsExitOneWithAResultFile) {
   const auto json = path("limit.json");
   const auto run = tomp({"solve",

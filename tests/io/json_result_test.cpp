@@ -109,6 +109,37 @@ TEST(OcpResultJson, StatusOfAnUnconvergedSolveAndNaNAsNull) {
   EXPECT_TRUE(parsed.at("objective").is_null());
 }
 
+TEST(OcpResultJson, EveryStartOfAMultistart) {
+  auto solution = testing::solved_brachistochrone().solution;
+  EXPECT_FALSE(json::parse(ocp_result_json(solution, {})).contains("starts"))
+      << "a single start writes no list";
+  solution.starts = {{.start = 1,
+                      .status = ocp::SolveStatus::kIterationLimit,
+                      .objective = 2.5,
+                      .max_constraint_violation = 1e-3,
+                      .kkt = 0.1,
+                      .iterations = 200,
+                      .solve_seconds = 0.5},
+                     {.start = 2,
+                      .status = ocp::SolveStatus::kConverged,
+                      .objective = 1.7952,
+                      .max_constraint_violation = std::nan(""),
+                      .kkt = 1e-7,
+                      .iterations = 30,
+                      .solve_seconds = 0.25}};
+  solution.best_start = 1;
+  const auto parsed = json::parse(ocp_result_json(solution, {}));
+  ASSERT_EQ(parsed.at("starts").size(), 2u);
+  const auto& second = parsed.at("starts").at(1);
+  EXPECT_EQ(second.at("start"), 2);
+  EXPECT_EQ(second.at("status"), "converged");
+  EXPECT_DOUBLE_EQ(second.at("objective").get<double>(), 1.7952);
+  EXPECT_TRUE(second.at("max_constraint_violation").is_null());
+  EXPECT_EQ(second.at("iterations"), 30);
+  EXPECT_EQ(parsed.at("starts").at(0).at("status"), "iteration_limit");
+  EXPECT_EQ(parsed.at("best_start"), 2) << "the start number, not the list index";
+}
+
 nlp::SlsqpSummary nlp_summary() {
   nlp::SlsqpSummary summary;
   summary.status = nlp::SlsqpStatus::kConverged;

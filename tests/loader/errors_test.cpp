@@ -1005,24 +1005,34 @@ gradients = "magic"
       R"msg(t.toml: options.gradients: unknown gradient method "magic" (expected "exact", "forward" or "central"))msg");
 }
 
-TEST(LoaderErrors, StartsNotAvailable) {
-  EXPECT_EQ(
-      error_of(R"toml([time]
+TEST(LoaderErrors, StartsOutOfRange) {
+  const std::string file = R"toml([time]
 final = 1.0
 [states]
 x = { initial = 0.0 }
 [controls]
 u = { }
-[parameters]
-p = { guess = 1.0 }
 [dynamics]
 x = "u"
 [objective]
 lagrange = "u^2"
 [options]
+)toml";
+  EXPECT_EQ(error_of(file + "starts = 0\n"), "t.toml: options.starts: must be at least 1, got 0");
+  EXPECT_EQ(error_of(file + "starts = 10001\n"),
+            "t.toml: options.starts: 10001 exceeds the limit of 10000 (each start is a whole "
+            "solve)");
+}
+
+TEST(LoaderErrors, StartsInAnNlpFile) {
+  EXPECT_EQ(error_of(R"toml([variables]
+x = { guess = 1.0 }
+[objective]
+minimize = "x^2"
+[options]
 starts = 4
 )toml"),
-      R"msg(t.toml: options.starts: not available yet (multistart is a later feature; only 1 is accepted))msg");
+            "t.toml: options.starts: option 'starts' does not apply to NLP files");
 }
 
 TEST(LoaderErrors, UnknownTranscription) {
@@ -1383,9 +1393,7 @@ TEST(LoaderErrors, OverrideOfWrongType) {
 TEST(LoaderErrors, OverrideOutOfRange) {
   EXPECT_EQ(error_of(kSmall, {{"ode_tolerance", "0"}}),
             "t.toml: --set ode_tolerance: must be positive, got 0");
-  EXPECT_EQ(error_of(kSmall, {{"starts", "3"}}),
-            "t.toml: --set starts: not available yet (multistart is a later feature; only 1 is "
-            "accepted)");
+  EXPECT_EQ(error_of(kSmall, {{"starts", "0"}}), "t.toml: --set starts: must be at least 1, got 0");
 }
 
 TEST(LoaderErrors, OverrideOfAConstantIsAnExpression) {

@@ -22,6 +22,9 @@ struct IterationProgress {
   /// The linearized constraints were inconsistent: the step came from the elastic QP
   /// (marked "elastic" in the log).
   bool elastic = false;
+  /// Multistart (SolveOptions::starts > 1): the start this iterate belongs to, 1-based (the
+  /// starts may run on several threads, so their iterates interleave); 0 for a single solve.
+  int start = 0;
   /// The accepted NLP vector in physical units (as Solution::x), for a callback that saves it
   /// (a checkpoint, restarted with SolveOptions::start). Set only in the callback's copy;
   /// empty in Solution::history.

@@ -122,6 +122,20 @@ struct SolveOptions {
   int threads = 1;
   /// Upper bound of threads.
   static constexpr int kMaxThreads = 256;
+  /// Multistart. 1 (the default): one solve from the guesses (or `start`). N > 1: N solves,
+  /// the first from the guesses (or `start`), the others from N - 1 points spread over the
+  /// NLP variables' bounds by Latin hypercube sampling (each variable's range cut into N - 1
+  /// strata, one point per stratum, the strata shuffled per variable). The points are the
+  /// same on every run (a fixed seed). A variable without two finite bounds is spread over its
+  /// guess ± max(1, |guess|) in the NLP's scaled units, cut at its finite bound; a fixed
+  /// variable keeps its value. The starts run on `threads` threads (when more than one runs
+  /// at a time, each computes its gradients serially; the results do not depend on the number
+  /// of threads). The returned solution is the best end point: converged with the best
+  /// objective, else feasible (feasibility_tolerance) with the best objective, else the least
+  /// violated; Solution::starts lists every start's end point. At most kMaxStarts.
+  int starts = 1;
+  /// Upper bound of starts.
+  static constexpr int kMaxStarts = 10000;
   /// Largest estimated dense SLSQP workspace (MiB) a solve may start with: above it the
   /// solve throws InvalidArgument naming the NLP's sizes and the estimate
   /// (tomp/ocp/size_estimate.hpp). Raise it on a machine with more memory; +inf disables.

@@ -130,6 +130,17 @@ struct DerivativeCheck {
   std::string report() const;
 };
 
+/// Where one start of a multistart ended (SolveOptions::starts).
+struct StartResult {
+  int start = 1;  ///< 1: the guesses (or SolveOptions::start); 2, 3, ...: the spread points
+  SolveStatus status = SolveStatus::kNumericalError;
+  double objective = std::numeric_limits<double>::quiet_NaN();  ///< as stated
+  double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  double kkt = std::numeric_limits<double>::quiet_NaN();
+  int iterations = -1;
+  double solve_seconds = std::numeric_limits<double>::quiet_NaN();
+};
+
 /// The result of tomp::ocp::solve.
 struct Solution {
   SolveStatus status = SolveStatus::kNumericalError;
@@ -154,6 +165,12 @@ struct Solution {
   std::string gradient_method;                                      ///< the gradient method used
   std::vector<IterationRecord> history;  ///< one record per SLSQP iteration
   int elastic_iterations = 0;            ///< iterations whose step came from the elastic QP
+
+  /// Multistart (SolveOptions::starts > 1): the end point of every start that ran, in the
+  /// order of the starts; the fields above are those of the best one (`best_start`), except
+  /// solve_seconds, the wall time of the whole multistart. Empty for a single start.
+  std::vector<StartResult> starts;
+  int best_start = -1;  ///< index into `starts` of the returned end point; -1: single start
 
   /// Things the solve changed about the input without failing, one sentence each: a guess
   /// outside its bounds, moved onto them before the start.
