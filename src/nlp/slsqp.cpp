@@ -646,16 +646,27 @@ Request Slsqp::line_search() {
     // the first QP did not hold active: without this test a corrected point that violates
     // them is free, and two points can alternate forever), else back to the QP step.
     soc_trial_ = false;
-    if (!(h1 <= options_.armijo_factor * h3_ && violation_sum(c_trial_) < violation_full_)) {
+    // Still rejected, but the correction reduced the violation: correct the corrected step
+    // (the corrections converge while the constraints' curvature is what rejects the step).
+    const double violation = violation_sum(c_trial_);
+    if (!(h1 <= options_.armijo_factor * h3_) && violation <= 0.99 * violation_corrected_ &&
+        corrections_ < options_.max_second_order_corrections &&
+        line_ + 1 < options_.max_line_search_trials) {
+      violation_corrected_ = violation;
+      if (second_order_correction()) return request_;
+    }
+    if (!(h1 <= options_.armijo_factor * h3_ && violation < violation_full_)) {
       s_ = s_full_;
       h1 = h1_full_;
     }
   } else if (line_ == 1 && line_ + 1 < options_.max_line_search_trials &&
              options_.second_order_correction && !badlin_ &&
              !(h1 <= options_.armijo_factor * h3_) && penalty_term(c_trial_) > penalty_term(c_)) {
+    s_full_ = s_;
+    corrections_ = 0;
+    violation_full_ = violation_corrected_ = violation_sum(c_trial_);
     if (second_order_correction()) {
       h1_full_ = h1;
-      violation_full_ = violation_sum(c_trial_);
       return request_;
     }
   }
@@ -752,14 +763,15 @@ bool Slsqp::second_order_correction() {
   // their linearization (quadratically in the step; the Maratos effect). Solve the QP again
   // with the constraint values c(x + s) - A s in place of c(x) (Fletcher 1982; Nocedal and
   // Wright, Section 18.3), whose step meets the constraints to second order, and try it with
-  // the prediction of the first step.
-  s_full_ = s_;
+  // the prediction of the first step. Called again for a corrected step s_ that was still
+  // rejected (c_trial_ is then its constraint values): the correction of the correction.
+  const Eigen::VectorXd s_base = s_;
   const Eigen::VectorXd r_full = r_;
   const double max_multiplier = max_scaled_multiplier_;
   const bool limited = step_limited_;
   Eigen::VectorXd c_point = c_;
   c_ = c_trial_;
-  c_.noalias() -= a_ * s_full_;
+  c_.noalias() -= a_ * s_base;
   const LsqStatus status = solve_lsq();
   c_ = std::move(c_point);
   r_ = r_full;
@@ -769,11 +781,13 @@ bool Slsqp::second_order_correction() {
   step_limited_ = limited;
   // The correction is of second order in the step near a solution; one as long as half the
   // step means the constraints' curvature is not a local effect, and the corrected point is
-  // no refinement of the step (far from the solution it may lead elsewhere).
+  // no refinement of the step (far from the solution it may lead elsewhere). Repeated
+  // corrections are measured together, from the full QP step.
   if (status != LsqStatus::kOk || !s_.allFinite() || (s_ - s_full_).norm() > 0.5 * s_full_.norm()) {
-    s_ = s_full_;
+    s_ = s_base;
     return false;
   }
+  ++corrections_;
   ++line_;
   ++summary_.second_order_corrections;
   soc_trial_ = true;

@@ -57,6 +57,9 @@ std::vector<std::string> SlsqpOptions::validation_errors() const {
   if (max_line_search_trials < 1)
     errors.push_back(
         fmt::format("max_line_search_trials: {}, expected >= 1", max_line_search_trials));
+  if (max_second_order_corrections < 1)
+    errors.push_back(fmt::format("max_second_order_corrections: {}, expected >= 1",
+                                 max_second_order_corrections));
   if (max_hessian_resets < 1)
     errors.push_back(fmt::format("max_hessian_resets: {}, expected >= 1", max_hessian_resets));
   if (nnls_max_iterations < 0)

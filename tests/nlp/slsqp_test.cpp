@@ -615,3 +615,36 @@ TEST(SlsqpLineSearch, SecondOrderCorrectionAcceptsFullStepsOnCurvedConstraints) 
   for (const auto& r : with.records) EXPECT_EQ(r.step_length, 1.0) << "iteration " << r.iteration;
   EXPECT_LT(with.iterations, without.iterations);
 }
+
+// From farther along the circle one correction is not enough: the corrected point still
+// fails the Armijo test, with less violation than the full step. Correcting the correction
+// (SlsqpOptions::max_second_order_corrections) lets the full steps through.
+TEST(SlsqpLineSearch, RepeatedCorrectionsAcceptFullStepsWhereOneIsNotEnough) {
+  const V x0 = (V(2) << std::cos(0.8), std::sin(0.8)).finished();
+  const auto repeated = minimize(powell_circle(), x0);
+  SlsqpOptions single;
+  single.max_second_order_corrections = 1;
+  const auto once = minimize(powell_circle(), x0, single);
+  ASSERT_EQ(repeated.status, SlsqpStatus::kConverged) << repeated.message;
+  ASSERT_EQ(once.status, SlsqpStatus::kConverged) << once.message;
+  EXPECT_NEAR(repeated.x(0), 1.0, 1e-6);
+  EXPECT_NEAR(repeated.x(1), 0.0, 1e-6);
+  EXPECT_NEAR(once.x(0), 1.0, 1e-6);
+  double shortest_once = 1.0;
+  for (const auto& r : once.records) shortest_once = std::min(shortest_once, r.step_length);
+  EXPECT_LT(shortest_once, 1.0);
+  for (const auto& r : repeated.records)
+    EXPECT_EQ(r.step_length, 1.0) << "iteration " << r.iteration;
+  EXPECT_LT(repeated.iterations, once.iterations);
+  // A line search with two corrections tried them both: more corrections than iterations
+  // that needed one are possible only with the repetition.
+  int corrected_line_searches = 0;
+  for (const auto& r : repeated.records) corrected_line_searches += r.line_search_trials > 1;
+  EXPECT_GT(repeated.second_order_corrections, corrected_line_searches);
+}
+
+TEST(SlsqpOptions, AtLeastOneSecondOrderCorrection) {
+  EXPECT_THAT(SlsqpOptions{.max_second_order_corrections = 0}.validation_errors(),
+              testing::ElementsAre(HasSubstr("max_second_order_corrections")));
+  EXPECT_TRUE(SlsqpOptions{.max_second_order_corrections = 1}.validation_errors().empty());
+}

@@ -152,10 +152,12 @@ class Slsqp {
   Eigen::VectorXd step_bound_;  // trust-box half-widths Delta_i at x_k (+inf: none)
   bool step_limited_ = false;   // the box, not a bound of x, limited the last QP step
   bool pending_test_b_ = false;
-  bool soc_trial_ = false;       // the trial point is the second-order-corrected step
-  double h1_full_ = 0.0;         // merit change of the rejected full QP step
-  double violation_full_ = 0.0;  // sum of the violations there
-  Eigen::VectorXd s_full_;       // the rejected full QP step
+  bool soc_trial_ = false;            // the trial point is the second-order-corrected step
+  double h1_full_ = 0.0;              // merit change of the rejected full QP step
+  double violation_full_ = 0.0;       // sum of the violations there
+  Eigen::VectorXd s_full_;            // the rejected full QP step
+  int corrections_ = 0;               // second-order corrections tried in this line search
+  double violation_corrected_ = 0.0;  // violation sum at the last point corrected
   double alpha_ = 1.0, alpha_total_ = 1.0, h3_ = 0.0, t0_ = 0.0, kkt_k_ = 0.0;
   double elastic_price_ = 0.0;          // l1 price of the last elastic QP solved (0: quadratic)
   double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set

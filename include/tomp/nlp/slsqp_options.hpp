@@ -75,6 +75,16 @@ struct SlsqpOptions {
   /// s (then the curvature is no local effect). Costs one QP and one f/c evaluation per try;
   /// false gives Kraft's line search.
   bool second_order_correction = true;
+  /// Most corrections per line search, >= 1 (with second_order_correction). When a corrected
+  /// point still fails the Armijo test but has at most 0.99 times the violation (sum) of the
+  /// point it corrects, the QP is solved again with c(x + s_k) - A s_k for the corrected step
+  /// s_k (Waechter and Biegler's iterated correction, whose defaults 4 and 0.99 these are):
+  /// the corrections converge where the constraints curve strongly along a long step. One
+  /// correction left the Manutec r3 robot (constrained, 11 knots, cold) at 699 iterations,
+  /// its full steps rejected one after another (violation 1.5e-3 -> 6.6e-5 after one
+  /// correction, still too much); 1 gives the single correction. The limit of half the
+  /// step applies to the sum of the corrections.
+  int max_second_order_corrections = 4;
   /// Hessian resets (B = I) allowed before the relaxed convergence test decides, >= 1. The
   /// initial B = I counts (Kraft: 5).
   int max_hessian_resets = 5;
