@@ -7,8 +7,10 @@
 // problem: status, objective against the
 // file's verified reference, iterations (elastic ones), evaluations, time; then "N of M
 // within tolerance" and the goal "no problem above 150 iterations".
-// Usage: ocp_suite [--smoke] [--log PREFIX] [directory ...] (default: the source tree's
-// tests/data); --log writes the iteration log of the problems whose name starts with PREFIX.
+// Usage: ocp_suite [--smoke] [--log PREFIX] [--derivative-scaling on|off] [directory ...]
+// (default: the source tree's tests/data); --log writes the iteration log of the problems
+// whose name starts with PREFIX; --derivative-scaling overrides SolveOptions::
+// derivative_scaling for every problem (to compare the suite with and without it).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -64,12 +67,15 @@ std::vector<fs::path> problem_files(const std::vector<fs::path>& directories) {
 int main(int argc, char** argv) {
   bool smoke = false;
   std::string log_prefix;
+  std::optional<bool> derivative_scaling;
   std::vector<fs::path> directories;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--smoke") == 0) {
       smoke = true;
     } else if (std::strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
       log_prefix = argv[++i];
+    } else if (std::strcmp(argv[i], "--derivative-scaling") == 0 && i + 1 < argc) {
+      derivative_scaling = std::strcmp(argv[++i], "on") == 0;
     } else {
       directories.emplace_back(argv[i]);
     }
@@ -138,6 +144,7 @@ int main(int argc, char** argv) {
   int within = 0, bounded = 0;
   for (auto& entry : entries) {
     entry.options.check_solution = false;
+    if (derivative_scaling) entry.options.derivative_scaling = *derivative_scaling;
     std::ostringstream log;
     const bool logged = !log_prefix.empty() && entry.name.rfind(log_prefix, 0) == 0;
     if (logged) entry.options.log = &log;

@@ -152,6 +152,17 @@ const std::vector<Entry>& entries() {
           o.ocp->time_step_ratio = v.number;
           return std::string();
         });
+    add("derivative_scaling",
+        Type::kBoolean,
+        "false",
+        "scale the objective and the constraint rows by their gradients at the start "
+        "(feasibility_tolerance keeps the rows' units)",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          o.ocp->derivative_scaling = v.boolean;
+          return std::string();
+        });
     add("ode_tolerance",
         Type::kNumber,
         "1e-8",

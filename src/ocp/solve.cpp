@@ -15,6 +15,7 @@
 
 #include "check.hpp"
 #include "evaluator.hpp"
+#include "scaling.hpp"
 #include "time_step.hpp"
 #include "tomp/error.hpp"
 #include "tomp/ocp/status.hpp"
@@ -170,6 +171,8 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   }
 
   const double sign = problem.maximize() ? -1.0 : 1.0;
+  // Identity until the start's derivatives are known (below); the callback reads it.
+  auto scaling = detail::NlpScaling::identity(tr.num_equalities() + tr.num_inequalities());
   nlp::SlsqpOptions nlp_options;
   nlp_options.accuracy = options.tolerance;
   nlp_options.max_iterations =
@@ -179,13 +182,19 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;
   nlp_options.callback = [&](const nlp::IterationRecord& record) {
-    IterationProgress progress{.iteration = record.iteration,
-                               .objective = sign * record.objective,
-                               .violation = record.constraint_violation,
-                               .step_length = record.step_length,
-                               .kkt = record.kkt_measure,
-                               .elapsed_seconds = seconds_since(start_time),
-                               .elastic = record.inconsistent_linearization};
+    // The record is in the solver's (derivative-scaled) units; the progress is reported in
+    // the transcription's, from the evaluation of the accepted point.
+    const auto unscaled = record.x != nullptr ? scaling.last_evaluation(*record.x) : std::nullopt;
+    IterationProgress progress{
+        .iteration = record.iteration,
+        .objective =
+            sign * (unscaled ? unscaled->objective : record.objective / scaling.objective()),
+        .violation = unscaled ? violation_of(unscaled->constraints, tr.num_equalities())
+                              : record.constraint_violation,
+        .step_length = record.step_length,
+        .kkt = record.kkt_measure,
+        .elapsed_seconds = seconds_since(start_time),
+        .elastic = record.inconsistent_linearization};
     solution.history.push_back(progress);
     if (options.log != nullptr) {
       if (progress.iteration == 1) {
@@ -252,8 +261,31 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
         failure = evaluator.message();
         return false;
       };
-  const auto summary = nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options})
-                           ->solve(nlp_problem, start_point);
+  // Scaling from the first derivatives at the start (scaling.hpp); the solver's
+  // feasibility tolerance keeps meaning the transcription's rows.
+  Eigen::VectorXd start_g;
+  Eigen::MatrixXd start_jacobian;
+  if (options.derivative_scaling) {
+    start_g.resize(tr.num_variables());
+    start_jacobian.resize(tr.num_equalities() + tr.num_inequalities(), tr.num_variables());
+    if (nlp_problem.gradients(start_point, start_g, start_jacobian) && start_g.allFinite() &&
+        start_jacobian.allFinite()) {
+      scaling = detail::NlpScaling::from_derivatives(start_g, start_jacobian);
+    } else {
+      // No derivatives at the start: no scaling; the solver meets (and reports) the failure.
+      start_g.resize(0);
+      start_jacobian.resize(0, 0);
+      failure.clear();
+    }
+  }
+  nlp_options.feasibility_tolerance =
+      scaling.solver_feasibility_tolerance(options.feasibility_tolerance);
+  const auto summary =
+      nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options})
+          ->solve(options.derivative_scaling
+                      ? scaling.wrap(nlp_problem, start_point, start_g, start_jacobian)
+                      : nlp_problem,
+                  start_point);
   solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {

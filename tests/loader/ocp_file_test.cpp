@@ -289,6 +289,7 @@ max_iterations = 300
 kkt_tolerance = 1e-5
 feasibility_tolerance = 1e-7
 time_step_ratio = 0.25
+derivative_scaling = true
 threads = 2
 starts = 1
 transcription = "multiple"
@@ -313,6 +314,7 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.kkt_tolerance, 1e-5);
   EXPECT_EQ(o.feasibility_tolerance, 1e-7);
   EXPECT_EQ(o.time_step_ratio, 0.25);
+  EXPECT_TRUE(o.derivative_scaling);
   EXPECT_EQ(o.threads, 2);
   EXPECT_EQ(o.rk4_step, 0.01);
   EXPECT_EQ(o.max_ode_steps, 1000);
@@ -327,7 +329,7 @@ max_memory_mb = 4096.5
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 22);
+  EXPECT_EQ(ocp_options, 23);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {

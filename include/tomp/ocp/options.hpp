@@ -85,6 +85,15 @@ struct SolveOptions {
   /// per iteration; the box is relative, so it is inactive near a solution and does not
   /// change where the solve converges. >= 0 and finite; 0 switches it off.
   double time_step_ratio = 0.5;
+  /// Scale the NLP from its first derivatives at the start (src/ocp/scaling.hpp): the
+  /// objective divided by the largest magnitude of its gradient (factor in [1e-3, 1e3]),
+  /// each constraint row by that of its own gradient when above 1 (factor in [1e-3, 1]),
+  /// around the NLP the solver gets; the Solution and the progress records are unscaled.
+  /// feasibility_tolerance keeps bounding the rows without this scaling; kkt_tolerance and
+  /// tolerance are compared in the scaled objective's units. Off by default: on
+  /// bench/ocp_suite it brings 24 instead of 23 of 25 problems within tolerance but takes
+  /// more iterations on 5 of them (docs/ocp.md, "Scaling").
+  bool derivative_scaling = false;
   /// SLSQP's KKT test: a stop because f or x no longer changes is "converged" only when the
   /// KKT measure is below this (nlp::SlsqpOptions::kkt_tolerance).
   double kkt_tolerance = 1e-4;
