@@ -105,7 +105,7 @@ const std::vector<Entry>& entries() {
         });
     add("max_iterations",
         Type::kInteger,
-        "200; OCP: max(200, 3 n)",
+        "200; OCP: max(500, 3 n)",
         "SLSQP iteration limit (ITER); the OCP default grows with the n NLP variables",
         true,
         true,

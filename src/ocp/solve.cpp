@@ -175,8 +175,7 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
   auto scaling = detail::NlpScaling::identity(tr.num_equalities() + tr.num_inequalities());
   nlp::SlsqpOptions nlp_options;
   nlp_options.accuracy = options.tolerance;
-  nlp_options.max_iterations =
-      options.max_iterations > 0 ? options.max_iterations : std::max(200, 3 * tr.num_variables());
+  nlp_options.max_iterations = options.iteration_limit(tr.num_variables());
   // Shooting variables mix scales (knot values, times): B = I has no meaningful scale here.
   nlp_options.scale_initial_hessian = true;
   nlp_options.kkt_tolerance = options.kkt_tolerance;

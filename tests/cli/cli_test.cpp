@@ -366,11 +366,7 @@ TEST_F(Cli, BenchOfTheHockSchittkowskiFilesPassesAll) {
 
 // Known failures of tests/data today, each with its reason. A known failure that passes fails
 // this test too, so the list is emptied as the fixes land (then: 14 of 14).
-const std::map<std::string, std::string> kKnownFailures = {
-    {"S11-hanging-chain.toml",
-     "crawls: stops at the iteration limit max(200, 3 n) = 200 within 6.7e-5 of the reference; "
-     "converges after 241 iterations (the robustness issue's class 3)"},
-};
+const std::map<std::string, std::string> kKnownFailures = {};
 
 TEST_F(Cli, BenchOfTheOcpFilesPassesAllButTheKnownFailures) {
   const auto run = tomp({"bench", "tests/data"});

@@ -270,7 +270,7 @@ TEST(OcpFile, DefaultsOfTheContract) {
   EXPECT_EQ(file.options.gradients, tomp::ocp::GradientMethod::kExact);
   EXPECT_EQ(file.options.communication_points, 41);
   EXPECT_EQ(file.options.output_points, 201);
-  EXPECT_EQ(file.options.max_iterations, 0);  // automatic: max(200, 3 n) for n NLP variables
+  EXPECT_EQ(file.options.max_iterations, 0);  // automatic: max(500, 3 n) for n NLP variables
   EXPECT_EQ(file.options.kkt_tolerance, 1e-4);
   EXPECT_EQ(file.options.feasibility_tolerance, 1e-6);
   EXPECT_EQ(file.options.threads, 1);

@@ -39,7 +39,7 @@ tomp::nlp::SlsqpSummary inline_loop(const tomp::ocp::Problem& problem,
   detail::Evaluator evaluator(tr, options, tomp::ocp::GradientMethod::kExact);
   tomp::nlp::SlsqpOptions nlp_options;
   nlp_options.accuracy = options.tolerance;
-  nlp_options.max_iterations = std::max(200, 3 * tr.num_variables());
+  nlp_options.max_iterations = options.iteration_limit(tr.num_variables());
   nlp_options.scale_initial_hessian = true;
   nlp_options.kkt_tolerance = options.kkt_tolerance;
   nlp_options.feasibility_tolerance = options.feasibility_tolerance;

@@ -4,6 +4,7 @@
 // struct with designated initializers: SolveOptions{.ode_tolerance = 1e-10}.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -71,9 +72,18 @@ struct SolveOptions {
   /// SLSQP accuracy (the paper's ACC): stopping tolerance of the NLP.
   double tolerance = 1e-6;
   /// SLSQP iteration limit (the paper's ITER), >= 0. 0 (the default) selects
-  /// max(200, 3 n) for n NLP variables: shooting problems with many knots need more
-  /// iterations than the paper's small grids.
+  /// max(kAutomaticIterations, 3 n) for n NLP variables (iteration_limit()): shooting
+  /// problems with many knots need more iterations than the paper's small grids.
   int max_iterations = 0;
+  /// The floor of the automatic iteration limit. 500, the limit the suite's problem files
+  /// set where 200 was too few (tests/data S8, S9, S13, R5); the 41-knot hanging chain S11
+  /// needs 305 iterations (its quasi-Newton convergence is slow, docs/ocp.md "Scaling").
+  static constexpr int kAutomaticIterations = 500;
+  /// The iteration limit of a solve with n NLP variables: max_iterations, or the automatic
+  /// max(kAutomaticIterations, 3 n) when it is 0.
+  int iteration_limit(int num_variables) const {
+    return max_iterations > 0 ? max_iterations : std::max(kAutomaticIterations, 3 * num_variables);
+  }
   /// Trust box on the free times, per SLSQP iteration: every parameter on which the
   /// initial, the final or an event time depends (a free time itself, or a factor that
   /// scales one) moves by at most this fraction of max(|value|, 1% of max(1, |its starting
