@@ -105,7 +105,7 @@ const std::vector<Entry>& entries() {
         });
     add("max_iterations",
         Type::kInteger,
-        "200; OCP: max(200, 3 n)",
+        "200; OCP: max(500, 3 n)",
         "SLSQP iteration limit (ITER); the OCP default grows with the n NLP variables",
         true,
         true,
@@ -150,6 +150,17 @@ const std::vector<Entry>& entries() {
           if (!(v.number >= 0.0) || !std::isfinite(v.number))
             return fmt::format("must be finite and at least 0 (0: off), got {}", v.number);
           o.ocp->time_step_ratio = v.number;
+          return std::string();
+        });
+    add("derivative_scaling",
+        Type::kBoolean,
+        "false",
+        "scale the objective and the constraint rows by their gradients at the start "
+        "(feasibility_tolerance keeps the rows' units)",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          o.ocp->derivative_scaling = v.boolean;
           return std::string();
         });
     add("ode_tolerance",
