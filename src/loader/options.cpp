@@ -314,6 +314,17 @@ const std::vector<Entry>& entries() {
           if (o.nlp_solver != nullptr) *o.nlp_solver = solver;
           return std::string();
         });
+    add("ipopt_print_level",
+        Type::kInteger,
+        "0",
+        "IPOPT's own console output, 0 (silent) .. 12; read with nlp_solver = \"ipopt\"",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          if (auto e = in_range(v.integer, 0, 12, "print level"); !e.empty()) return e;
+          o.ocp->ipopt.print_level = to_int(v.integer);
+          return std::string();
+        });
     add("rk4_step",
         Type::kNumber,
         "1e-3",

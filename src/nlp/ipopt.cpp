@@ -293,6 +293,11 @@ class Adapter final : public Ipopt::TNLP {
     summary.objective = f_;
     summary.max_constraint_violation = max_violation(c_, meq_);
     if (summary.multipliers.size() == m_ && gradients_at(x_final_.data(), n_)) {
+      if (jacobian_stale_) {
+        jacobian_.setZero(m_, n_);
+        for (std::size_t k = 0; k < rows_.size(); ++k)
+          jacobian_(rows_[k], cols_[k]) = values_(static_cast<Eigen::Index>(k));
+      }
       summary.kkt_measure =
           kkt_measure(x_final_, f_, c_, g_, jacobian_, summary.multipliers, lower_, upper_, meq_);
     }
@@ -337,9 +342,9 @@ class Adapter final : public Ipopt::TNLP {
       g_.setConstant(n_, kNaN);
       values_.setConstant(nnz, kNaN);
       if (!structure_.gradients(g_point_, g_, values_)) return false;
-      // The final KKT measure wants the dense Jacobian; cheap beside the evaluation.
-      jacobian_.setZero(m_, n_);
-      for (Eigen::Index k = 0; k < nnz; ++k) jacobian_(rows_[k], cols_[k]) = values_(k);
+      // Only the final KKT measure wants the dense Jacobian (final_values scatters it): an
+      // m x n matrix per iteration would make the iteration's cost quadratic in the size.
+      jacobian_stale_ = true;
     } else {
       if (!dense_gradients(
               problem_, structure_, g_point_, f_, c_, options_, g_, jacobian_, fd_evaluations_))
@@ -382,6 +387,7 @@ class Adapter final : public Ipopt::TNLP {
   bool f_ok_ = false;
   Eigen::VectorXd g_point_, g_, values_;
   Eigen::MatrixXd jacobian_;
+  bool jacobian_stale_ = false;  // jacobian_ lags values_ (sparse gradients)
   bool g_ok_ = false;
   Eigen::VectorXd current_;
 
@@ -398,6 +404,9 @@ class IpoptSolver final : public Solver {
     if (options_.ipopt.print_level < 0 || options_.ipopt.print_level > 12)
       throw InvalidArgument(
           fmt::format("ipopt.print_level: {}, expected 0..12", options_.ipopt.print_level));
+    if (options_.ipopt.limited_memory_history < 1)
+      throw InvalidArgument(fmt::format("ipopt.limited_memory_history: {}, expected >= 1",
+                                        options_.ipopt.limited_memory_history));
   }
 
   NlpSolver kind() const noexcept override { return NlpSolver::kIpopt; }
@@ -498,6 +507,7 @@ class IpoptSolver final : public Solver {
     const SlsqpOptions& common = options_.common;
     set_integer("print_level", options_.ipopt.print_level);
     set_string("hessian_approximation", "limited-memory");
+    set_integer("limited_memory_max_history", options_.ipopt.limited_memory_history);
     set_string("linear_solver", options_.ipopt.linear_solver);
     set_string("mu_strategy", options_.ipopt.mu_strategy);
     set_number("tol", common.accuracy);

@@ -141,12 +141,33 @@ bool Evaluator::gradients(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::M
   }
   switch (method_) {
     case GradientMethod::kExact:
-      return exact_gradients(g, jacobian);
+      return exact_gradients(g, &jacobian, nullptr, nullptr);
     case GradientMethod::kCentral:
       return difference_gradients(true, false, g, jacobian);
     default:
       return difference_gradients(false, false, g, jacobian);
   }
+}
+
+bool Evaluator::sparse_gradients(const Eigen::VectorXd& x,
+                                 const JacobianColumns& pattern,
+                                 Eigen::VectorXd& g,
+                                 Eigen::VectorXd& values) {
+  if (method_ != GradientMethod::kExact) {
+    if (!gradients(x, g, dense_work_)) return false;
+    values.resize(static_cast<Eigen::Index>(pattern.rows.size()));
+    for (int j = 0; j + 1 < static_cast<int>(pattern.starts.size()); ++j) {
+      for (int k = pattern.starts[static_cast<std::size_t>(j)];
+           k < pattern.starts[static_cast<std::size_t>(j) + 1];
+           ++k) {
+        values[k] = dense_work_(pattern.rows[static_cast<std::size_t>(k)], j);
+      }
+    }
+    return true;
+  }
+  ++num_gradients_;
+  values.resize(static_cast<Eigen::Index>(pattern.rows.size()));
+  return ensure_nominal(x) && exact_gradients(g, nullptr, &pattern, &values);
 }
 
 bool Evaluator::central_gradients(const Eigen::VectorXd& x,
@@ -175,12 +196,15 @@ RunPlan Evaluator::plan_for(std::span<const int> variables) const {
   return plan;
 }
 
-bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
+bool Evaluator::exact_gradients(Eigen::VectorXd& g,
+                                Eigen::MatrixXd* jacobian,
+                                const JacobianColumns* pattern,
+                                Eigen::VectorXd* values) {
   const auto& tr = *transcription_;
   const int n = tr.num_variables();
   const int m = tr.num_equalities() + tr.num_inequalities();
   g.resize(n);
-  jacobian.resize(m, n);
+  if (jacobian != nullptr) jacobian->resize(m, n);
   const Eigen::VectorXd physical = tr.to_physical(nominal_x_);
   // Directions are grouped by the breakpoint where their influence starts, so that a
   // chunk of late knot values (or of late node states) integrates a late part only (see
@@ -220,8 +244,16 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
     for (int d = 0; d < count; ++d) {
       const int j = directions[static_cast<std::size_t>(d)];
       g[j] = dual.objective().derivative(d);
-      for (int i = 0; i < m; ++i) {
-        jacobian(i, j) = c[i].derivative(d);
+      if (pattern == nullptr) {
+        for (int i = 0; i < m; ++i) {
+          (*jacobian)(i, j) = c[i].derivative(d);
+        }
+        continue;
+      }
+      for (int k = pattern->starts[static_cast<std::size_t>(j)];
+           k < pattern->starts[static_cast<std::size_t>(j) + 1];
+           ++k) {
+        (*values)[k] = c[pattern->rows[static_cast<std::size_t>(k)]].derivative(d);
       }
     }
     return true;

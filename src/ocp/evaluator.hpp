@@ -32,6 +32,14 @@ class Evaluator {
   bool functions(const Eigen::VectorXd& x, double& f, Eigen::VectorXd& c);
   /// ∇f and the Jacobian of c at x (scaled variables); false when a simulation failed.
   bool gradients(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& jacobian);
+  /// ∇f and the Jacobian's values at the entries of `pattern` (in its order) at x, for a
+  /// sparse backend: exact gradients write those entries only, so no m x n matrix exists
+  /// (differences compute whole columns and keep the pattern's entries). The entries
+  /// outside the pattern must be zero (Transcription::jacobian_columns).
+  bool sparse_gradients(const Eigen::VectorXd& x,
+                        const JacobianColumns& pattern,
+                        Eigen::VectorXd& g,
+                        Eigen::VectorXd& values);
   /// Gradients by central differences of complete replayed simulations, whatever the
   /// method: the independent reference of the derivative check.
   bool central_gradients(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& jacobian);
@@ -50,7 +58,11 @@ class Evaluator {
  private:
   bool run_nominal(const Eigen::VectorXd& x);
   bool ensure_nominal(const Eigen::VectorXd& x);
-  bool exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian);
+  // Writes the Jacobian into `jacobian` (m x n), or with a pattern into its entries' values.
+  bool exact_gradients(Eigen::VectorXd& g,
+                       Eigen::MatrixXd* jacobian,
+                       const JacobianColumns* pattern,
+                       Eigen::VectorXd* values);
   bool difference_gradients(bool central,
                             bool complete_runs,
                             Eigen::VectorXd& g,
@@ -70,6 +82,7 @@ class Evaluator {
   double f_ = 0.0;
   Eigen::VectorXd c_;
   std::string message_;
+  Eigen::MatrixXd dense_work_;  // the differences' columns on the sparse path
   long num_functions_ = 0;
   long num_gradients_ = 0;
 };

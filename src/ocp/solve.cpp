@@ -252,8 +252,26 @@ Solution solve(const Problem& problem, const SolveOptions& options) {
         failure = evaluator.message();
         return false;
       };
-  const auto summary = nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options})
-                           ->solve(nlp_problem, start_point);
+  // IPOPT takes multiple shooting's block-sparse Jacobian entry by entry (single shooting's
+  // is dense: every row may depend on every variable).
+  const detail::JacobianColumns columns =
+      options.nlp_solver == nlp::NlpSolver::kIpopt && tr.num_nodes() > 1
+          ? tr.jacobian_columns()
+          : detail::JacobianColumns{};
+  nlp::JacobianStructure structure;
+  if (!columns.rows.empty()) {
+    structure.rows = columns.rows;
+    structure.cols = columns.entry_columns();
+    structure.gradients = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::VectorXd& v) {
+      if (evaluator.sparse_gradients(x, columns, g, v)) return true;
+      failure = evaluator.message();
+      return false;
+    };
+  }
+  const auto summary =
+      nlp::make_solver(
+          {.solver = options.nlp_solver, .common = nlp_options, .ipopt = options.ipopt})
+          ->solve(nlp_problem, start_point, structure);
   solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {

@@ -357,6 +357,36 @@ std::vector<std::vector<int>> Transcription::jacobian_structure() const {
   return structure;
 }
 
+JacobianColumns Transcription::jacobian_columns() const {
+  const auto by_rows = jacobian_structure();
+  JacobianColumns columns;
+  columns.starts.assign(static_cast<std::size_t>(num_variables()) + 1, 0);
+  for (const auto& row : by_rows) {
+    for (const int j : row) ++columns.starts[static_cast<std::size_t>(j) + 1];
+  }
+  for (std::size_t j = 1; j < columns.starts.size(); ++j) {
+    columns.starts[j] += columns.starts[j - 1];
+  }
+  columns.rows.resize(static_cast<std::size_t>(columns.starts.back()));
+  std::vector<int> next(columns.starts.begin(), columns.starts.end() - 1);
+  // Rows in ascending order, so each column's rows ascend.
+  for (std::size_t r = 0; r < by_rows.size(); ++r) {
+    for (const int j : by_rows[r]) {
+      columns.rows[static_cast<std::size_t>(next[static_cast<std::size_t>(j)]++)] =
+          static_cast<int>(r);
+    }
+  }
+  return columns;
+}
+
+std::vector<int> JacobianColumns::entry_columns() const {
+  std::vector<int> columns(rows.size());
+  for (std::size_t j = 0; j + 1 < starts.size(); ++j) {
+    std::fill(columns.begin() + starts[j], columns.begin() + starts[j + 1], static_cast<int>(j));
+  }
+  return columns;
+}
+
 std::string Transcription::row_name(int r) const {
   return raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])].name;
 }

@@ -53,6 +53,16 @@ struct SegmentRange {
   int last = 0;
 };
 
+/// A Jacobian's structure by columns (compressed sparse columns): column j's entries are
+/// k in [starts[j], starts[j + 1]), entry k in row rows[k]; rows ascend within a column.
+/// The entry order is the one a sparse backend receives (nlp::JacobianStructure).
+struct JacobianColumns {
+  std::vector<int> starts;  ///< n + 1 offsets
+  std::vector<int> rows;    ///< the row of each entry
+  /// The column of each entry (nlp::JacobianStructure::cols).
+  std::vector<int> entry_columns() const;
+};
+
 /// The NLP layout of a problem, fixed for one solve.
 class Transcription {
  public:
@@ -100,6 +110,8 @@ class Transcription {
   /// NLP variables its derivative may be nonzero in — those acting on a segment the row
   /// depends on, and the node state a continuity row subtracts. Dense for single shooting.
   std::vector<std::vector<int>> jacobian_structure() const;
+  /// The same structure by columns, for the sparse backend.
+  JacobianColumns jacobian_columns() const;
 
   /// Physical value = scale * NLP value (per variable).
   const Eigen::VectorXd& scale() const { return scale_; }

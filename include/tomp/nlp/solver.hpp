@@ -76,11 +76,18 @@ SolverStatus parse_solver_status(std::string_view name);
 SolverStatus status_of(SlsqpStatus status) noexcept;
 
 /// IPOPT's own settings, beyond the common fields it shares with SLSQP
-/// (SolverOptions::common). Ignored by SLSQP.
+/// (SolverOptions::common: accuracy -> tol, max_iterations -> max_iter, and the tolerances;
+/// ocp::SolveOptions maps its tolerance and max_iterations onto those). Ignored by SLSQP.
+/// The Hessian is always IPOPT's limited-memory quasi-Newton approximation
+/// (hessian_approximation = limited-memory): NlpProblem has no second derivatives.
 struct IpoptOptions {
   /// IPOPT's print_level, 0..12. 0 (the default) silences IPOPT's own output: the iteration
   /// log is tomp's, through the callback, the same for every backend.
   int print_level = 0;
+  /// Pairs of steps the limited-memory Hessian keeps (limited_memory_max_history), >= 1;
+  /// IPOPT's default 6. More pairs cost O(pairs x n) per iteration and may save iterations on
+  /// problems whose curvature the few last steps miss.
+  int limited_memory_history = 6;
   /// IPOPT's linear_solver ("mumps" is the one Debian's coinor-libipopt builds with).
   std::string linear_solver = "mumps";
   /// IPOPT's mu_strategy: "monotone" (IPOPT's default) or "adaptive".

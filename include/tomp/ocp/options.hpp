@@ -96,6 +96,10 @@ struct SolveOptions {
   /// max_iter, dual_inf_tol/compl_inf_tol and constr_viol_tol; callback and log see the same
   /// records with either.
   nlp::NlpSolver nlp_solver = nlp::NlpSolver::kSlsqp;
+  /// IPOPT's own settings (print level, limited-memory history, further IPOPT options by
+  /// name; nlp::IpoptOptions), read when nlp_solver is IPOPT. Multiple shooting hands IPOPT
+  /// its block-sparse Jacobian (the nonzero entries only); single shooting's is dense.
+  nlp::IpoptOptions ipopt{};
   /// Integrator (DOPRI5 by default; RK4 runs with fixed steps of rk4_step in normalized time).
   ode::Method integrator = ode::Method::kDopri5;
   /// Integrator relative and absolute tolerance (rtol = atol), in (0, 1).
