@@ -9,11 +9,12 @@
 // exceeds --budget seconds is run once and not tried on larger grids.
 // Usage: ocp_transcriptions [--smoke] [--files] [--repetitions R] [--threads T]
 //                           [--budget S] [--ipopt-history H] [--ipopt-integer NAME=V]...
-//                           [directory]
+//                           [--segments N (the sweep only, at N)] [--only CONFIG] [directory]
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -116,6 +117,7 @@ void print(const std::string& name, const std::string& config, const Measured& m
              s.x.size(),
              m.median_seconds,
              m.median_seconds / std::max(1, s.iterations));
+  std::fflush(stdout);  // progress of a long run
 }
 
 void print_header() {
@@ -141,6 +143,9 @@ int main(int argc, char** argv) {
   int repetitions = 5;
   int threads = 1;
   double budget = 30.0;
+  std::string only;
+  std::vector<int> sweep = {50, 100, 200, 400};
+  bool sweep_only = false;
   int ipopt_history = tomp::nlp::IpoptOptions{}.limited_memory_history;
   std::vector<std::pair<std::string, int>> ipopt_integers;
   fs::path directory = fs::path(TOMP_SOURCE_DIR) / "tests" / "data";
@@ -161,13 +166,21 @@ int main(int argc, char** argv) {
       const auto equals = text.find('=');
       if (equals == std::string::npos) continue;
       ipopt_integers.emplace_back(text.substr(0, equals), std::atoi(text.c_str() + equals + 1));
+    } else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
+      only = argv[++i];  // one configuration, e.g. multiple/ipopt
+    } else if (std::strcmp(argv[i], "--segments") == 0 && i + 1 < argc) {
+      sweep = {std::max(1, std::atoi(argv[++i]))};  // only the sweep, at these segments
+      sweep_only = true;
     } else if (std::strcmp(argv[i], "--budget") == 0 && i + 1 < argc) {
       budget = std::atof(argv[++i]);
     } else {
       directory = argv[i];
     }
   }
-  if (smoke) repetitions = 1;
+  if (smoke) {
+    repetitions = 1;
+    sweep = {10};
+  }
   std::vector<NlpSolver> solvers = {NlpSolver::kSlsqp};
   if (tomp::nlp::is_available(NlpSolver::kIpopt)) solvers.push_back(NlpSolver::kIpopt);
 
@@ -210,6 +223,7 @@ int main(int argc, char** argv) {
              budget,
              ipopt_history);
   print_header();
+  if (sweep_only) entries.clear();
   for (const auto& entry : entries) {
     std::map<std::string, double> seconds;
     for (const auto method : kMethods) {
@@ -229,7 +243,7 @@ int main(int argc, char** argv) {
   fmt::print("\nquadrotor: time against segments\n");
   print_header();
   std::map<std::string, bool> too_slow;
-  for (const int segments : smoke ? std::vector<int>{10} : std::vector<int>{50, 100, 200, 400}) {
+  for (const int segments : sweep) {
     Entry entry{
         fmt::format("quadrotor N={}", segments), make_quadrotor(segments), quadrotor_options()};
     entry.options.threads = threads;
@@ -238,6 +252,7 @@ int main(int argc, char** argv) {
     for (const auto method : kMethods) {
       for (const auto solver : solvers) {
         const std::string config = label(method, solver);
+        if (!only.empty() && config != only) continue;
         if (too_slow[config]) {
           fmt::print(
               "{:<34} {:>15} skipped (over {} s on a smaller grid)\n", entry.name, config, budget);

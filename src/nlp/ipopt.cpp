@@ -294,9 +294,15 @@ class Adapter final : public Ipopt::TNLP {
     summary.max_constraint_violation = max_violation(c_, meq_);
     if (summary.multipliers.size() == m_ && gradients_at(x_final_.data(), n_)) {
       if (jacobian_stale_) {
-        jacobian_.setZero(m_, n_);
+        // g - J' r from the entries: a dense m x n Jacobian of a large sparse NLP would cost
+        // more than the whole solve.
+        Eigen::VectorXd gradient = g_;
         for (std::size_t k = 0; k < rows_.size(); ++k)
-          jacobian_(rows_[k], cols_[k]) = values_(static_cast<Eigen::Index>(k));
+          gradient(cols_[k]) -=
+              values_(static_cast<Eigen::Index>(k)) * summary.multipliers(rows_[k]);
+        summary.kkt_measure = kkt_measure_of_gradient(
+            x_final_, f_, c_, g_, gradient, summary.multipliers, lower_, upper_, meq_);
+        return;
       }
       summary.kkt_measure =
           kkt_measure(x_final_, f_, c_, g_, jacobian_, summary.multipliers, lower_, upper_, meq_);
@@ -342,8 +348,8 @@ class Adapter final : public Ipopt::TNLP {
       g_.setConstant(n_, kNaN);
       values_.setConstant(nnz, kNaN);
       if (!structure_.gradients(g_point_, g_, values_)) return false;
-      // Only the final KKT measure wants the dense Jacobian (final_values scatters it): an
-      // m x n matrix per iteration would make the iteration's cost quadratic in the size.
+      // No dense Jacobian (final_values forms J' r from the entries): an m x n matrix per
+      // iteration would make the iteration's cost quadratic in the size.
       jacobian_stale_ = true;
     } else {
       if (!dense_gradients(
@@ -387,7 +393,7 @@ class Adapter final : public Ipopt::TNLP {
   bool f_ok_ = false;
   Eigen::VectorXd g_point_, g_, values_;
   Eigen::MatrixXd jacobian_;
-  bool jacobian_stale_ = false;  // jacobian_ lags values_ (sparse gradients)
+  bool jacobian_stale_ = false;  // jacobian_ not formed: only values_ (sparse gradients)
   bool g_ok_ = false;
   Eigen::VectorXd current_;
 

@@ -206,9 +206,21 @@ double kkt_measure(const Eigen::VectorXd& x,
                    int num_equalities) {
   // As Slsqp::kkt_measure: the projection is taken on the step, clamp(-grad L, lower - x,
   // upper - x), so that a huge |x| cannot round the measure to 0.
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd gradient = g;
   if (r.size() > 0) gradient.noalias() -= jacobian.transpose() * r;
+  return kkt_measure_of_gradient(x, f, c, g, gradient, r, lower, upper, num_equalities);
+}
+
+double kkt_measure_of_gradient(const Eigen::VectorXd& x,
+                               double f,
+                               const Eigen::VectorXd& c,
+                               const Eigen::VectorXd& g,
+                               const Eigen::VectorXd& gradient,
+                               const Eigen::VectorXd& r,
+                               const Eigen::VectorXd& lower,
+                               const Eigen::VectorXd& upper,
+                               int num_equalities) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   double stationarity = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     const double lo = lower.size() == 0 ? -kInf : lower(i);

@@ -60,6 +60,18 @@ double kkt_measure(const Eigen::VectorXd& x,
                    const Eigen::VectorXd& upper,
                    int num_equalities);
 
+/// kkt_measure with the gradient of the Lagrangian g - J' r given (a sparse backend forms
+/// J' r from its entries: no m x n matrix).
+double kkt_measure_of_gradient(const Eigen::VectorXd& x,
+                               double f,
+                               const Eigen::VectorXd& c,
+                               const Eigen::VectorXd& g,
+                               const Eigen::VectorXd& gradient,
+                               const Eigen::VectorXd& r,
+                               const Eigen::VectorXd& lower,
+                               const Eigen::VectorXd& upper,
+                               int num_equalities);
+
 /// The SLSQP driver of minimize(): the reverse-communication loop over problem's callables.
 SlsqpSummary run_slsqp(const NlpProblem& problem,
                        const JacobianStructure& structure,

@@ -219,15 +219,28 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> cs(static_cast<std::size_t>(threads));
+  // One row of c from the dual run's raw values: the expression of Simulator::constraints,
+  // for the sparse path, which needs only the rows of its columns' entries.
+  const int num_equalities = tr.num_equalities();
+  auto row_value = [&](const Simulator<GradientDual>& dual, int r) {
+    const ConstraintRow& row =
+        r < num_equalities ? tr.equality_rows()[static_cast<std::size_t>(r)]
+                           : tr.inequality_rows()[static_cast<std::size_t>(r - num_equalities)];
+    return (dual.raw()[row.raw] - row.bound) * (row.sign / row.scale);
+  };
   for_each_item(threads, chunks, [&](int thread, int chunk) {
     Simulator<GradientDual>& dual = *duals_[static_cast<std::size_t>(thread)];
     auto& x = xs[static_cast<std::size_t>(thread)];
     auto& c = cs[static_cast<std::size_t>(thread)];
     const int first = chunk * kGradientDirections;
     const int count = std::min(kGradientDirections, n - first);
-    x.resize(n);
-    for (int j = 0; j < n; ++j) {
-      x[j] = GradientDual(physical[j]);
+    // The point without seeds, once per thread: each chunk clears its own seeds after its
+    // run (a full reset per chunk would cost O(n) per chunk, O(n^2) per gradient).
+    if (x.size() != n) {
+      x.resize(n);
+      for (int j = 0; j < n; ++j) {
+        x[j] = GradientDual(physical[j]);
+      }
     }
     const std::span<const int> directions(order.data() + first, static_cast<std::size_t>(count));
     for (int d = 0; d < count; ++d) {
@@ -236,11 +249,14 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
       x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
     }
     const auto status = dual.run_from(x, steps_, plan_for(directions), nominal_);
+    for (const int j : directions) {
+      x[j] = GradientDual(physical[j]);
+    }
     if (!status.ok) {
       failures[static_cast<std::size_t>(thread)] = "exact gradients: " + status.message;
       return false;
     }
-    dual.constraints(c);
+    if (pattern == nullptr) dual.constraints(c);
     for (int d = 0; d < count; ++d) {
       const int j = directions[static_cast<std::size_t>(d)];
       g[j] = dual.objective().derivative(d);
@@ -253,7 +269,7 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
       for (int k = pattern->starts[static_cast<std::size_t>(j)];
            k < pattern->starts[static_cast<std::size_t>(j) + 1];
            ++k) {
-        (*values)[k] = c[pattern->rows[static_cast<std::size_t>(k)]].derivative(d);
+        (*values)[k] = row_value(dual, pattern->rows[static_cast<std::size_t>(k)]).derivative(d);
       }
     }
     return true;
