@@ -228,11 +228,13 @@ int main(int argc, char** argv) {
     std::map<std::string, double> seconds;
     for (const auto method : kMethods) {
       for (const auto solver : solvers) {
+        if (!only.empty() && label(method, solver) != only) continue;
         const Measured m = measure(entry, method, solver, 0, repetitions, budget);
         print(entry.name, label(method, solver), m);
         seconds[label(method, solver)] = m.median_seconds;
       }
     }
+    if (!only.empty()) continue;
     const double base = seconds[label(TranscriptionMethod::kSingle, NlpSolver::kSlsqp)];
     std::string ratios;
     for (const auto& [config, s] : seconds) ratios += fmt::format(" {} {:.2f}", config, s / base);

@@ -61,6 +61,19 @@ TEST(MultipleShootingIpopt, BrachistochroneReachesTheSingleShootingOptimum) {
   }
 }
 
+TEST(MultipleShootingIpopt, SolveOptionsReachIpopt) {
+  if (!have_ipopt()) GTEST_SKIP() << "built without IPOPT";
+  const auto problem = tomp::examples::make_brachistochrone();
+  SolveOptions options = multiple_ipopt(tomp::examples::brachistochrone_options(), 0);
+  options.max_iterations = 3;  // -> IPOPT's max_iter
+  const Solution limited = tomp::ocp::solve(problem, options);
+  EXPECT_EQ(limited.status, tomp::ocp::SolveStatus::kIterationLimit) << limited.full_report();
+  EXPECT_EQ(limited.iterations, 3);
+  options.max_iterations = 0;
+  options.ipopt.limited_memory_history = 0;
+  EXPECT_THROW(tomp::ocp::solve(problem, options), tomp::InvalidArgument);
+}
+
 class MultipleShootingIpoptFile : public testing::TestWithParam<const char*> {};
 
 TEST_P(MultipleShootingIpoptFile, ReachesTheReferenceLikeSingleShooting) {
