@@ -90,12 +90,33 @@ bool Evaluator::gradients(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::M
   }
   switch (method_) {
     case GradientMethod::kExact:
-      return exact_gradients(g, jacobian);
+      return exact_gradients(g, &jacobian, nullptr, nullptr);
     case GradientMethod::kCentral:
       return difference_gradients(true, false, g, jacobian);
     default:
       return difference_gradients(false, false, g, jacobian);
   }
+}
+
+bool Evaluator::sparse_gradients(const Eigen::VectorXd& x,
+                                 const JacobianColumns& pattern,
+                                 Eigen::VectorXd& g,
+                                 Eigen::VectorXd& values) {
+  if (method_ != GradientMethod::kExact) {
+    if (!gradients(x, g, dense_work_)) return false;
+    values.resize(static_cast<Eigen::Index>(pattern.rows.size()));
+    for (int j = 0; j + 1 < static_cast<int>(pattern.starts.size()); ++j) {
+      for (int k = pattern.starts[static_cast<std::size_t>(j)];
+           k < pattern.starts[static_cast<std::size_t>(j) + 1];
+           ++k) {
+        values[k] = dense_work_(pattern.rows[static_cast<std::size_t>(k)], j);
+      }
+    }
+    return true;
+  }
+  ++num_gradients_;
+  values.resize(static_cast<Eigen::Index>(pattern.rows.size()));
+  return ensure_nominal(x) && exact_gradients(g, nullptr, &pattern, &values);
 }
 
 bool Evaluator::central_gradients(const Eigen::VectorXd& x,
@@ -124,12 +145,15 @@ RunPlan Evaluator::plan_for(std::span<const int> variables) const {
   return plan;
 }
 
-bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
+bool Evaluator::exact_gradients(Eigen::VectorXd& g,
+                                Eigen::MatrixXd* jacobian,
+                                const JacobianColumns* pattern,
+                                Eigen::VectorXd* values) {
   const auto& tr = *transcription_;
   const int n = tr.num_variables();
   const int m = tr.num_equalities() + tr.num_inequalities();
   g.resize(n);
-  jacobian.resize(m, n);
+  if (jacobian != nullptr) jacobian->resize(m, n);
   const Eigen::VectorXd physical = tr.to_physical(nominal_x_);
   // Directions are grouped by the breakpoint where their influence starts, so that a
   // chunk of late knot values (or of late node states) integrates a late part only (see
@@ -144,15 +168,28 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> cs(static_cast<std::size_t>(threads));
+  // One row of c from the dual run's raw values: the expression of Simulator::constraints,
+  // for the sparse path, which needs only the rows of its columns' entries.
+  const int num_equalities = tr.num_equalities();
+  auto row_value = [&](const Simulator<GradientDual>& dual, int r) {
+    const ConstraintRow& row =
+        r < num_equalities ? tr.equality_rows()[static_cast<std::size_t>(r)]
+                           : tr.inequality_rows()[static_cast<std::size_t>(r - num_equalities)];
+    return (dual.raw()[row.raw] - row.bound) * (row.sign / row.scale);
+  };
   for_each_item(threads, chunks, [&](int thread, int chunk) {
     Simulator<GradientDual>& dual = *duals_[static_cast<std::size_t>(thread)];
     auto& x = xs[static_cast<std::size_t>(thread)];
     auto& c = cs[static_cast<std::size_t>(thread)];
     const int first = chunk * kGradientDirections;
     const int count = std::min(kGradientDirections, n - first);
-    x.resize(n);
-    for (int j = 0; j < n; ++j) {
-      x[j] = GradientDual(physical[j]);
+    // The point without seeds, once per thread: each chunk clears its own seeds after its
+    // run (a full reset per chunk would cost O(n) per chunk, O(n^2) per gradient).
+    if (x.size() != n) {
+      x.resize(n);
+      for (int j = 0; j < n; ++j) {
+        x[j] = GradientDual(physical[j]);
+      }
     }
     const std::span<const int> directions(order.data() + first, static_cast<std::size_t>(count));
     for (int d = 0; d < count; ++d) {
@@ -161,16 +198,27 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g, Eigen::MatrixXd& jacobian) {
       x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
     }
     const auto status = dual.run_from(x, steps_, plan_for(directions), nominal_);
+    for (const int j : directions) {
+      x[j] = GradientDual(physical[j]);
+    }
     if (!status.ok) {
       failures[static_cast<std::size_t>(thread)] = "exact gradients: " + status.message;
       return false;
     }
-    dual.constraints(c);
+    if (pattern == nullptr) dual.constraints(c);
     for (int d = 0; d < count; ++d) {
       const int j = directions[static_cast<std::size_t>(d)];
       g[j] = dual.objective().derivative(d);
-      for (int i = 0; i < m; ++i) {
-        jacobian(i, j) = c[i].derivative(d);
+      if (pattern == nullptr) {
+        for (int i = 0; i < m; ++i) {
+          (*jacobian)(i, j) = c[i].derivative(d);
+        }
+        continue;
+      }
+      for (int k = pattern->starts[static_cast<std::size_t>(j)];
+           k < pattern->starts[static_cast<std::size_t>(j) + 1];
+           ++k) {
+        (*values)[k] = row_value(dual, pattern->rows[static_cast<std::size_t>(k)]).derivative(d);
       }
     }
     return true;

@@ -267,12 +267,31 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
   }
   nlp_options.feasibility_tolerance =
       scaling.solver_feasibility_tolerance(options.feasibility_tolerance);
+  // IPOPT takes multiple shooting's block-sparse Jacobian entry by entry (single shooting's
+  // is dense: every row may depend on every variable). The derivative scaling wraps the
+  // dense NLP only: with it IPOPT gets the dense Jacobian.
+  const detail::JacobianColumns columns = options.nlp_solver == nlp::NlpSolver::kIpopt &&
+                                                  tr.num_nodes() > 1 && !options.derivative_scaling
+                                              ? tr.jacobian_columns()
+                                              : detail::JacobianColumns{};
+  nlp::JacobianStructure structure;
+  if (!columns.rows.empty()) {
+    structure.rows = columns.rows;
+    structure.cols = columns.entry_columns();
+    structure.gradients = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::VectorXd& v) {
+      if (evaluator.sparse_gradients(x, columns, g, v)) return true;
+      failure = evaluator.message();
+      return false;
+    };
+  }
   const auto summary =
-      nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options})
+      nlp::make_solver(
+          {.solver = options.nlp_solver, .common = nlp_options, .ipopt = options.ipopt})
           ->solve(options.derivative_scaling
                       ? scaling.wrap(nlp_problem, start_point, start_g, start_jacobian)
                       : nlp_problem,
-                  start_point);
+                  start_point,
+                  structure);
   solution.status = solve_status_of(summary.status);
   solution.message = summary.message;
   if (solution.status == SolveStatus::kNumericalError && !failure.empty()) {

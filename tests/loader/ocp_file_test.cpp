@@ -295,6 +295,7 @@ starts = 1
 transcription = "multiple"
 shooting_segments = 12
 nlp_solver = "slsqp"
+ipopt_print_level = 3
 rk4_step = 0.01
 max_ode_steps = 1000
 integral_tolerance = 1e-9
@@ -325,6 +326,7 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.max_memory_mb, 4096.5);
   EXPECT_EQ(o.transcription, tomp::ocp::TranscriptionMethod::kMultiple);
   EXPECT_EQ(o.shooting_segments, 12);
+  EXPECT_EQ(o.ipopt.print_level, 3);
   EXPECT_NO_THROW(o.validate());
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;

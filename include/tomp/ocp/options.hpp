@@ -102,7 +102,9 @@ struct SolveOptions {
   /// feasibility_tolerance keeps bounding the rows without this scaling; kkt_tolerance and
   /// tolerance are compared in the scaled objective's units. Off by default: on
   /// bench/ocp_suite it brings 24 instead of 23 of 25 problems within tolerance but takes
-  /// more iterations on 5 of them (docs/ocp.md, "Scaling").
+  /// more iterations on 5 of them (docs/ocp.md, "Scaling"). Meant for SLSQP: IPOPT scales by
+  /// the gradients itself, and with this option multiple shooting hands IPOPT the dense
+  /// Jacobian instead of the block-sparse one.
   bool derivative_scaling = false;
   /// SLSQP's KKT test: a stop because f or x no longer changes is "converged" only when the
   /// KKT measure is below this (nlp::SlsqpOptions::kkt_tolerance).
@@ -115,6 +117,10 @@ struct SolveOptions {
   /// max_iter, dual_inf_tol/compl_inf_tol and constr_viol_tol; callback and log see the same
   /// records with either.
   nlp::NlpSolver nlp_solver = nlp::NlpSolver::kSlsqp;
+  /// IPOPT's own settings (print level, limited-memory history, further IPOPT options by
+  /// name; nlp::IpoptOptions), read when nlp_solver is IPOPT. Multiple shooting hands IPOPT
+  /// its block-sparse Jacobian (the nonzero entries only); single shooting's is dense.
+  nlp::IpoptOptions ipopt{};
   /// Integrator (DOPRI5 by default; RK4 runs with fixed steps of rk4_step in normalized time).
   ode::Method integrator = ode::Method::kDopri5;
   /// Integrator relative and absolute tolerance (rtol = atol), in (0, 1).
