@@ -291,7 +291,7 @@ feasibility_tolerance = 1e-7
 time_step_ratio = 0.25
 derivative_scaling = true
 threads = 2
-starts = 1
+starts = 3
 transcription = "multiple"
 shooting_segments = 12
 nlp_solver = "slsqp"
@@ -317,6 +317,7 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.time_step_ratio, 0.25);
   EXPECT_TRUE(o.derivative_scaling);
   EXPECT_EQ(o.threads, 2);
+  EXPECT_EQ(o.starts, 3);
   EXPECT_EQ(o.rk4_step, 0.01);
   EXPECT_EQ(o.max_ode_steps, 1000);
   EXPECT_EQ(o.integral_tolerance, 1e-9);
@@ -331,7 +332,7 @@ max_memory_mb = 4096.5
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 23);
+  EXPECT_EQ(ocp_options, 24);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {
