@@ -410,6 +410,9 @@ class IpoptSolver final : public Solver {
     if (options_.ipopt.print_level < 0 || options_.ipopt.print_level > 12)
       throw InvalidArgument(
           fmt::format("ipopt.print_level: {}, expected 0..12", options_.ipopt.print_level));
+    if (options_.ipopt.mumps_mem_percent < 0)
+      throw InvalidArgument(fmt::format("ipopt.mumps_mem_percent: {}, expected >= 0",
+                                        options_.ipopt.mumps_mem_percent));
     if (options_.ipopt.limited_memory_history < 1)
       throw InvalidArgument(fmt::format("ipopt.limited_memory_history: {}, expected >= 1",
                                         options_.ipopt.limited_memory_history));
@@ -514,6 +517,7 @@ class IpoptSolver final : public Solver {
     set_integer("print_level", options_.ipopt.print_level);
     set_string("hessian_approximation", "limited-memory");
     set_integer("limited_memory_max_history", options_.ipopt.limited_memory_history);
+    set_integer("mumps_mem_percent", options_.ipopt.mumps_mem_percent);
     set_string("linear_solver", options_.ipopt.linear_solver);
     set_string("mu_strategy", options_.ipopt.mu_strategy);
     set_number("tol", common.accuracy);

@@ -346,6 +346,9 @@ TEST_F(Ipopt, RejectsBadOptionsAndProblems) {
   options = ipopt_options();
   options.ipopt.limited_memory_history = 0;
   EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
+  options = ipopt_options();
+  options.ipopt.mumps_mem_percent = -1;
+  EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
   NlpProblem bad = hs71();
   bad.lower(0) = 6.0;
   EXPECT_THROW(tomp::nlp::minimize(bad, kHs71Start, ipopt_options()), tomp::InvalidArgument);

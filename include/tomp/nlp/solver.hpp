@@ -88,6 +88,11 @@ struct IpoptOptions {
   /// IPOPT's default 6. More pairs cost O(pairs x n) per iteration and may save iterations on
   /// problems whose curvature the few last steps miss.
   int limited_memory_history = 6;
+  /// MUMPS's workspace beyond its estimate, in percent (mumps_mem_percent), >= 0. IPOPT's
+  /// default 1000 has MUMPS allocate 11x its estimate at each factorization, whose page
+  /// faults cost 20-30% of a small solve (bench/ocp_transcriptions, the brachistochrone with
+  /// multiple shooting: 69 -> 51 ms); when MUMPS runs out, IPOPT raises this and refactorizes.
+  int mumps_mem_percent = 50;
   /// IPOPT's linear_solver ("mumps" is the one Debian's coinor-libipopt builds with).
   std::string linear_solver = "mumps";
   /// IPOPT's mu_strategy: "monotone" (IPOPT's default) or "adaptive".
