@@ -94,19 +94,48 @@ std::vector<Eigen::VectorXd> spread_start_points(const Transcription& tr,
   if (spread <= 0) {
     return points;
   }
+  // One draw per group: a control's knot values share theirs (a start is a constant control,
+  // as the paper's Table I starts are; independent knots would start from noise), and so
+  // do a state's multiple-shooting nodes; every other variable is a group of its own.
+  const int n = tr.num_variables();
+  std::vector<int> group(static_cast<std::size_t>(n), -1);
+  int groups = 0;
+  const auto& problem = tr.problem();
+  for (int c = 0; c < static_cast<int>(problem.controls().size()); ++c, ++groups) {
+    for (int k = 0; k < tr.control_count(c); ++k) {
+      group[static_cast<std::size_t>(tr.control_offset(c) + k)] = groups;
+    }
+  }
+  for (int i = 0; i < static_cast<int>(problem.states().size()); ++i, ++groups) {
+    for (int q = 1; q < tr.num_nodes(); ++q) {
+      group[static_cast<std::size_t>(tr.node_variable(q, i))] = groups;
+    }
+  }
+  for (auto& g : group) {
+    g = g < 0 ? groups++ : g;
+  }
+  // Latin hypercube over the groups: each group's N - 1 draws lie in distinct strata.
   std::mt19937_64 rng(kSeed);
+  std::vector<double> draws(static_cast<std::size_t>(groups) * static_cast<std::size_t>(spread));
   std::vector<int> strata(static_cast<std::size_t>(spread));
-  for (Eigen::Index j = 0; j < tr.num_variables(); ++j) {
+  for (int g = 0; g < groups; ++g) {
+    std::iota(strata.begin(), strata.end(), 0);
+    shuffle(strata, rng);
+    for (int k = 0; k < spread; ++k) {
+      draws[static_cast<std::size_t>(g * spread + k)] =
+          (strata[static_cast<std::size_t>(k)] + uniform01(rng)) / spread;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
     const double lower = tr.lower()[j];
     const double upper = tr.upper()[j];
     if (!(upper > lower)) {
       continue;  // fixed
     }
     const auto [a, b] = spread_range(lower, upper, first[j]);
-    std::iota(strata.begin(), strata.end(), 0);
-    shuffle(strata, rng);
     for (int k = 0; k < spread; ++k) {
-      const double u = (strata[static_cast<std::size_t>(k)] + uniform01(rng)) / spread;
+      const double u =
+          draws[static_cast<std::size_t>(group[static_cast<std::size_t>(j)] * spread + k)];
       points[static_cast<std::size_t>(k + 1)][j] = a + u * (b - a);
     }
   }

@@ -149,8 +149,11 @@ struct SolveOptions {
   static constexpr int kMaxThreads = 256;
   /// Multistart. 1 (the default): one solve from the guesses (or `start`). N > 1: N solves,
   /// the first from the guesses (or `start`), the others from N - 1 points spread over the
-  /// NLP variables' bounds by Latin hypercube sampling (each variable's range cut into N - 1
-  /// strata, one point per stratum, the strata shuffled per variable). The points are the
+  /// NLP variables' bounds by Latin hypercube sampling (the range cut into N - 1 strata, one
+  /// point per stratum, shuffled). All knot values of one control share one draw, so each
+  /// start holds a constant control (as the paper's Table I starts do), and so do all
+  /// multiple-shooting nodes of one state; parameters and free initial states are drawn
+  /// each on its own. The points are the
   /// same on every run (a fixed seed). A variable without two finite bounds is spread over its
   /// guess ± max(1, |guess|) in the NLP's scaled units, cut at its finite bound; a fixed
   /// variable keeps its value. The starts run on `threads` threads (when more than one runs
