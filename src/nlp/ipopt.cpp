@@ -464,12 +464,26 @@ class IpoptSolver final : public Solver {
     summary.function_evaluations = adapter->function_evaluations();
     summary.gradient_evaluations = adapter->gradient_evaluations();
     summary.finite_difference_evaluations = adapter->fd_evaluations();
-    if (summary.status == SolverStatus::kConverged) {
-      // IPOPT's test passed; tomp's own (the one SLSQP's "converged" means) decides.
+    // tomp's own test (the one SLSQP's "converged" means) decides whenever IPOPT stopped at
+    // a point it deems optimal: after its own test passed, and after an acceptable-level stop
+    // (progress stalled within the acceptable_* tolerances, as SLSQP stops when f and x no
+    // longer change): that point is converged exactly when it passes tomp's KKT and
+    // feasibility checks, as a point of SLSQP's would.
+    const bool acceptable = status == Ipopt::Solved_To_Acceptable_Level;
+    if (summary.status == SolverStatus::kConverged || acceptable) {
       const bool feasible =
           summary.max_constraint_violation <= options_.common.feasibility_tolerance;
       const bool stationary = summary.kkt_measure <= options_.common.kkt_tolerance;
-      if (!feasible || !stationary) {
+      if (acceptable && feasible && stationary) {
+        summary.status = SolverStatus::kConverged;
+        summary.message = fmt::format(
+            "IPOPT: Solved_To_Acceptable_Level, and tomp's check passes at its point (max "
+            "violation {:.3g}, tolerance {:.3g}; KKT measure {:.3g}, tolerance {:.3g})",
+            summary.max_constraint_violation,
+            options_.common.feasibility_tolerance,
+            summary.kkt_measure,
+            options_.common.kkt_tolerance);
+      } else if (!acceptable && (!feasible || !stationary)) {
         summary.status = SolverStatus::kLineSearchFailed;
         summary.message = fmt::format(
             "IPOPT: Solve_Succeeded, but tomp's check fails at its point (max violation {:.3g}, "

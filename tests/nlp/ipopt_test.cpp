@@ -302,16 +302,36 @@ TEST_F(Ipopt, ASuccessThatFailsTompsKktCheckIsNotConverged) {
   EXPECT_EQ(slsqp.status, SolverStatus::kConverged) << slsqp.message;
 }
 
-TEST_F(Ipopt, AnAcceptableLevelIsNotConverged) {
+TEST_F(Ipopt, AnAcceptableLevelFailingTompsCheckIsNotConverged) {
   // A tolerance IPOPT cannot reach and a loose acceptable level reached at once: IPOPT stops
-  // "Solved_To_Acceptable_Level", which is not a passed optimality test.
+  // "Solved_To_Acceptable_Level" after one iteration, at a point tomp's KKT check rejects.
   auto options = ipopt_options();
   options.common.accuracy = 1e-300;
   options.ipopt.numeric_options = {{"acceptable_tol", 1e3}, {"acceptable_compl_inf_tol", 1e3}};
   options.ipopt.integer_options = {{"acceptable_iter", 1}};
   const auto summary = tomp::nlp::minimize(hs71(), kHs71Start, options);
   EXPECT_EQ(summary.backend_status, "Solved_To_Acceptable_Level");
+  EXPECT_GT(summary.kkt_measure, options.common.kkt_tolerance);
   EXPECT_EQ(summary.status, SolverStatus::kLineSearchFailed);
+}
+
+TEST_F(Ipopt, AnAcceptableLevelPassingTompsCheckIsConverged) {
+  // A tolerance IPOPT cannot reach, its default acceptable level (1e-6) held for 3 iterations:
+  // it stops there near the optimum, where tomp's KKT and feasibility checks pass, as at a
+  // converged SLSQP point.
+  auto options = ipopt_options();
+  options.common.accuracy = 1e-300;
+  options.ipopt.integer_options = {{"acceptable_iter", 3}};
+  const auto summary = tomp::nlp::minimize(hs71(), kHs71Start, options);
+  EXPECT_EQ(summary.backend_status, "Solved_To_Acceptable_Level");
+  EXPECT_LE(summary.kkt_measure, options.common.kkt_tolerance);
+  EXPECT_LE(summary.max_constraint_violation, options.common.feasibility_tolerance);
+  EXPECT_EQ(summary.status, SolverStatus::kConverged) << summary.message;
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("tomp's check passes"));
+  // The same stop with a KKT tolerance the point does not meet is not converged.
+  options.common.kkt_tolerance = summary.kkt_measure / 2;
+  EXPECT_EQ(tomp::nlp::minimize(hs71(), kHs71Start, options).status,
+            SolverStatus::kLineSearchFailed);
 }
 
 TEST_F(Ipopt, ACpuTimeLimitIsAnIterationLimit) {

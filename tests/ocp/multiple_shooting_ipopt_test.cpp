@@ -98,10 +98,8 @@ TEST_P(MultipleShootingIpoptFile, ReachesTheReferenceLikeSingleShooting) {
 }
 
 // Not yet (docs/nlp.md, "Multiple shooting with IPOPT"; measured with the default options of
-// the files): S8 Goddard (iteration limit 500, objective 1.01179 against 1.01284), S10
-// catalyst mixing and S14 Lotka-Volterra (Solved_To_Acceptable_Level at the reference's
-// objective: the files' tolerance 1e-10 / 1e-9, SLSQP's ACC, is IPOPT's absolute tol, which
-// its limited-memory Hessian does not reach), S11 hanging chain (iteration limit, iterates
+// the files): S8 Goddard (iteration limit 500, objective 1.01179 against 1.01284), S11
+// hanging chain (iteration limit, iterates
 // far from the optimum), S13 hang glider (iteration limit 500 after 33 s, objective 1248.67
 // against 1247.70 +- 0.3). They are not passed by loosening anything: they stay failures.
 INSTANTIATE_TEST_SUITE_P(TestData,
@@ -114,6 +112,8 @@ INSTANTIATE_TEST_SUITE_P(TestData,
                                          "S6-rayleigh-unconstrained.toml",
                                          "S7-linear-tangent-steering.toml",
                                          "S9-robot-arm-min-time.toml",
-                                         "S12-gasoil-parameter-estimation.toml"));
+                                         "S10-catalyst-mixing.toml",
+                                         "S12-gasoil-parameter-estimation.toml",
+                                         "S14-lotka-volterra-fishing.toml"));
 
 }  // namespace
