@@ -61,6 +61,21 @@ TEST(MultipleShootingIpopt, BrachistochroneReachesTheSingleShootingOptimum) {
   }
 }
 
+TEST(MultipleShootingIpopt, DerivativeScalingTakesTheDenseJacobianToTheSameOptimum) {
+  // The scaling wraps the dense NLP, so with it IPOPT gets the dense Jacobian (solve.cpp).
+  if (!have_ipopt()) GTEST_SKIP() << "built without IPOPT";
+  const auto problem = tomp::examples::make_brachistochrone({.constrained = true});
+  const SolveOptions sparse = multiple_ipopt(tomp::examples::brachistochrone_options(), 7);
+  SolveOptions scaled = sparse;
+  scaled.derivative_scaling = true;
+  const Solution a = tomp::ocp::solve(problem, sparse);
+  const Solution b = tomp::ocp::solve(problem, scaled);
+  ASSERT_TRUE(a.converged()) << a.full_report();
+  ASSERT_TRUE(b.converged()) << b.full_report();
+  EXPECT_NEAR(b.objective, a.objective, 1e-6);
+  EXPECT_LT(b.max_constraint_violation, 1e-6);
+}
+
 TEST(MultipleShootingIpopt, SolveOptionsReachIpopt) {
   if (!have_ipopt()) GTEST_SKIP() << "built without IPOPT";
   const auto problem = tomp::examples::make_brachistochrone();
