@@ -316,12 +316,13 @@ TEST_F(Ipopt, AnAcceptableLevelFailingTompsCheckIsNotConverged) {
 }
 
 TEST_F(Ipopt, AnAcceptableLevelPassingTompsCheckIsConverged) {
-  // A tolerance IPOPT cannot reach, its default acceptable level (1e-6) held for 3 iterations:
-  // it stops there near the optimum, where tomp's KKT and feasibility checks pass, as at a
-  // converged SLSQP point.
+  // A tolerance IPOPT cannot reach, and its default acceptable level (1e-6) accepted at the
+  // first iterate that meets it: IPOPT stops there near the optimum, where tomp's KKT and
+  // feasibility checks pass, as at a converged SLSQP point. (With more acceptable iterations
+  // required, rounding decides whether the search direction becomes too small first.)
   auto options = ipopt_options();
   options.common.accuracy = 1e-300;
-  options.ipopt.integer_options = {{"acceptable_iter", 3}};
+  options.ipopt.integer_options = {{"acceptable_iter", 1}};
   const auto summary = tomp::nlp::minimize(hs71(), kHs71Start, options);
   EXPECT_EQ(summary.backend_status, "Solved_To_Acceptable_Level");
   EXPECT_LE(summary.kkt_measure, options.common.kkt_tolerance);
