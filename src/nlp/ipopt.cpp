@@ -471,27 +471,23 @@ class IpoptSolver final : public Solver {
     // feasibility checks, as a point of SLSQP's would.
     const bool acceptable = status == Ipopt::Solved_To_Acceptable_Level;
     if (summary.status == SolverStatus::kConverged || acceptable) {
-      const bool feasible =
-          summary.max_constraint_violation <= options_.common.feasibility_tolerance;
-      const bool stationary = summary.kkt_measure <= options_.common.kkt_tolerance;
-      if (acceptable && feasible && stationary) {
+      const bool passes =
+          summary.max_constraint_violation <= options_.common.feasibility_tolerance &&
+          summary.kkt_measure <= options_.common.kkt_tolerance;
+      const std::string check = fmt::format(
+          "tomp's check {} at its point (max violation {:.3g}, tolerance {:.3g}; KKT measure "
+          "{:.3g}, tolerance {:.3g})",
+          passes ? "passes" : "fails",
+          summary.max_constraint_violation,
+          options_.common.feasibility_tolerance,
+          summary.kkt_measure,
+          options_.common.kkt_tolerance);
+      if (acceptable && passes) {
         summary.status = SolverStatus::kConverged;
-        summary.message = fmt::format(
-            "IPOPT: Solved_To_Acceptable_Level, and tomp's check passes at its point (max "
-            "violation {:.3g}, tolerance {:.3g}; KKT measure {:.3g}, tolerance {:.3g})",
-            summary.max_constraint_violation,
-            options_.common.feasibility_tolerance,
-            summary.kkt_measure,
-            options_.common.kkt_tolerance);
-      } else if (!acceptable && (!feasible || !stationary)) {
+        summary.message = "IPOPT: Solved_To_Acceptable_Level, and " + check;
+      } else if (!acceptable && !passes) {
         summary.status = SolverStatus::kLineSearchFailed;
-        summary.message = fmt::format(
-            "IPOPT: Solve_Succeeded, but tomp's check fails at its point (max violation {:.3g}, "
-            "tolerance {:.3g}; KKT measure {:.3g}, tolerance {:.3g})",
-            summary.max_constraint_violation,
-            options_.common.feasibility_tolerance,
-            summary.kkt_measure,
-            options_.common.kkt_tolerance);
+        summary.message = "IPOPT: Solve_Succeeded, but " + check;
       }
     }
     summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
