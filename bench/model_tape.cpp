@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <tomp/loader/problem_file.hpp>
@@ -104,9 +105,28 @@ double timed_solve(const tomp::ocp::Problem& problem,
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// `model_tape --count file|cpp double|dual CALLS`: only CALLS calls of the Manutec r3
+// right-hand side from one source on one scalar, for counting machine instructions per call
+// (valgrind --tool=callgrind; the difference of two CALLS values divided by their
+// difference is the cost of one call, without the loading and the setup).
+int count_calls(const char* source, const char* scalar, int calls) {
+  const bool from_file = std::strcmp(source, "file") == 0;
+  const auto manutec = load("manutec-r3.toml");
+  const auto cpp_manutec = tomp::examples::make_manutec_r3();
+  const tomp::ocp::Problem& problem = from_file ? manutec.problem : cpp_manutec;
+  double sink = 0.0;
+  const double ns = std::strcmp(scalar, "dual") == 0
+                        ? ns_per_call<GradientDual>(problem, calls, sink)
+                        : ns_per_call<double>(problem, calls, sink);
+  fmt::print("{} {} {} calls: {:.1f} ns/call (sink {:.3g})\n", source, scalar, calls, ns, sink);
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 5 && std::strcmp(argv[1], "--count") == 0) {
+    return count_calls(argv[2], argv[3], std::atoi(argv[4]));
+  }
   const bool smoke = argc > 1 && std::strcmp(argv[1], "--smoke") == 0;
   const int calls = smoke ? 20000 : 2000000;
   const int repetitions = smoke ? 3 : 11;
