@@ -11,6 +11,8 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
+#include <optional>
 
 #include "tomp/error.hpp"
 
@@ -140,6 +142,20 @@ const char* to_string(Op op) {
       return "mulmuladd";
     case Op::kMulMulSub:
       return "mulmulsub";
+    case Op::kMulCMulAdd:
+      return "mulcmuladd";
+    case Op::kMulCMulSub:
+      return "mulcmulsub";
+    case Op::kMulMulCSub:
+      return "mulmulcsub";
+    case Op::kMulCMulCAdd:
+      return "mulcmulcadd";
+    case Op::kMulCMulCSub:
+      return "mulcmulcsub";
+    case Op::kMulCAddC:
+      return "mulcaddc";
+    case Op::kDot3:
+      return "dot3";
   }
   return "unknown";
 }
@@ -159,16 +175,23 @@ int num_operands(Op op) {
     case Op::kMulCAdd:
     case Op::kMulCSub:
     case Op::kSubMulC:
+    case Op::kMulCMulCAdd:
+    case Op::kMulCMulCSub:
       return 2;
     case Op::kSelect:
     case Op::kMulAdd:
     case Op::kMulSub:
     case Op::kSubMul:
     case Op::kMulMul:
+    case Op::kMulCMulAdd:
+    case Op::kMulCMulSub:
+    case Op::kMulMulCSub:
       return 3;
     case Op::kMulMulAdd:
     case Op::kMulMulSub:
       return 4;
+    case Op::kDot3:
+      return 6;
     default:
       return 1;
   }
@@ -187,15 +210,40 @@ bool has_immediate(Op op) {
     case Op::kMulCAdd:
     case Op::kMulCSub:
     case Op::kSubMulC:
+    case Op::kMulCMulAdd:
+    case Op::kMulCMulSub:
+    case Op::kMulMulCSub:
+    case Op::kMulCMulCAdd:
+    case Op::kMulCMulCSub:
+    case Op::kMulCAddC:
       return true;
     default:
       return false;
   }
 }
 
+bool has_second_immediate(Op op) {
+  return op == Op::kMulCMulCAdd || op == Op::kMulCMulCSub || op == Op::kMulCAddC;
+}
+
 int num_elementary(Op op) {
-  if (op == Op::kMulMulAdd || op == Op::kMulMulSub) return 3;
-  return op == Op::kSinCos || op >= Op::kMulAdd ? 2 : 1;
+  switch (op) {
+    case Op::kDot3:
+      return 5;
+    case Op::kMulMulAdd:
+    case Op::kMulMulSub:
+    case Op::kMulCMulAdd:
+    case Op::kMulCMulSub:
+    case Op::kMulMulCSub:
+    case Op::kMulCMulCAdd:
+    case Op::kMulCMulCSub:
+      return 3;
+    case Op::kSinCos:
+    case Op::kMulCAddC:
+      return 2;
+    default:
+      return op >= Op::kMulAdd ? 2 : 1;
+  }
 }
 
 int Tape::num_operations() const {
@@ -226,7 +274,9 @@ std::string Tape::listing() const {
     if (n >= 2) text += fmt::format(" r{}", ins.b);
     if (n >= 3) text += fmt::format(" r{}", ins.c);
     if (n >= 4) text += fmt::format(" r{}", ins.d);
+    if (n >= 5) text += fmt::format(" r{} r{}", ins.e, ins.f);
     if (has_immediate(ins.op)) text += fmt::format(" {}", ins.imm);
+    if (has_second_immediate(ins.op)) text += fmt::format(" {}", ins.imm2);
     text += "\n";
   }
   for (std::size_t i = 0; i < outputs_.size(); ++i) {
@@ -413,8 +463,8 @@ Value TapeBuilder::compile_call(const Expression& expression,
 }
 
 Value TapeBuilder::apply(Op op, Value a, Value b, Value c, double imm) {
-  if (op == Op::kSinCos || num_operands(op) > 3) {
-    // Two results, or four operands: formed by finish(), never applied.
+  if (op == Op::kSinCos || num_operands(op) > 3 || has_second_immediate(op)) {
+    // Two results, more than three operands or two constants: formed by finish() only.
     throw InvalidArgument(
         fmt::format("TapeBuilder::apply: {} is formed by finish() only", to_string(op)));
   }
@@ -493,7 +543,13 @@ Value TapeBuilder::emit(Op op, Value a, Value b, Value c, double imm) {
     return Value{.constant = false, .id = known->second};
   }
   const int id = Value::kFirstInstruction + static_cast<int>(nodes_.size());
-  nodes_.push_back(NodeData{.op = op, .a = a, .b = b, .c = c, .d = {}, .imm = imm});
+  NodeData node;
+  node.op = op;
+  node.a = a;
+  node.b = b;
+  node.c = c;
+  node.imm = imm;
+  nodes_.push_back(node);
   known_.emplace(key, id);
   return Value{.constant = false, .id = id};
 }
@@ -519,71 +575,299 @@ void TapeBuilder::fuse(std::vector<char>& live) {
       if (const auto j = node_of(*v); j >= 0) ++uses[static_cast<std::size_t>(j)];
     }
   }
-  // The producer of operand v when it is a product (kMul or kMulC) used only here.
-  auto product = [&](const Value& v) -> NodeData* {
+  // Operand v when it is computed by a live node of one of `ops` used only here: that node's
+  // index, else -1.
+  auto single_use = [&](const Value& v, std::initializer_list<Op> ops) -> std::ptrdiff_t {
     const auto j = node_of(v);
-    if (j < 0) return nullptr;
+    if (j < 0) return -1;
     const auto k = static_cast<std::size_t>(j);
-    NodeData& p = nodes_[k];
-    if (uses[k] != 1 || (p.op != Op::kMul && p.op != Op::kMulC)) return nullptr;
-    return &p;
+    if (uses[k] != 1 || live[k] == 0) return -1;
+    return std::find(ops.begin(), ops.end(), nodes_[k].op) != ops.end() ? j : -1;
   };
-  // Consumers in order; a producer fused into its consumer is dead. IEEE addition and
-  // multiplication are commutative bit for bit (also on dual numbers, whose derivative
-  // parts are sums of products), so c + a*b is fused as a*b + c.
+  // The factors of a product used only here: x*y (kMul; kSquare is x*x, the same
+  // multiplication) or x*k (kMulC, by_constant).
+  struct Product {
+    Value x, y;
+    bool by_constant = false;
+    double k = 0.0;
+    std::size_t node = 0;
+  };
+  auto product = [&](const Value& v) -> std::optional<Product> {
+    const auto j = single_use(v, {Op::kMul, Op::kSquare, Op::kMulC});
+    if (j < 0) return std::nullopt;
+    const auto k = static_cast<std::size_t>(j);
+    const NodeData& p = nodes_[k];
+    Product result{.x = p.a, .y = p.op == Op::kSquare ? p.a : p.b, .node = k};
+    if (p.op == Op::kMulC) {
+      result.y = {};
+      result.by_constant = true;
+      result.k = p.imm;
+    }
+    return result;
+  };
+  // Replaces `node` by op(operands...; imm, imm2); the absorbed node is dead.
+  auto rewrite = [&](NodeData& node,
+                     Op op,
+                     std::initializer_list<Value> operands,
+                     double imm,
+                     double imm2,
+                     std::size_t absorbed) {
+    Value slots[6] = {};
+    std::copy(operands.begin(), operands.end(), slots);
+    node = NodeData{.op = op,
+                    .a = slots[0],
+                    .b = slots[1],
+                    .c = slots[2],
+                    .d = slots[3],
+                    .e = slots[4],
+                    .f = slots[5],
+                    .imm = imm,
+                    .imm2 = imm2};
+    live[absorbed] = 0;
+  };
+  // First level, consumers in order: a product into the addition, subtraction or product
+  // that uses it; a product by a constant into a following constant addition. IEEE addition
+  // and multiplication are commutative bit for bit (also on dual numbers, whose derivative
+  // parts are sums of products), so c + a*b is fused as a*b + c; x - k is x + (-k) exactly.
   for (std::size_t i = 0; i < count; ++i) {
     if (live[i] == 0) continue;
     NodeData& node = nodes_[i];
+    if (node.op == Op::kAddC || node.op == Op::kSubC) {
+      const auto p = product(node.a);
+      if (!p || !p->by_constant) continue;
+      const double k2 = node.op == Op::kAddC ? node.imm : -node.imm;
+      rewrite(node, Op::kMulCAddC, {p->x}, p->k, k2, p->node);
+      continue;
+    }
     if (node.op != Op::kAdd && node.op != Op::kSub && node.op != Op::kMul) continue;
     // The product operand: a (any operation), else b (c - a*b for a subtraction).
-    const bool first_operand = product(node.a) != nullptr;
-    const Value& operand = first_operand ? node.a : node.b;
-    NodeData* p = product(operand);
-    if (p == nullptr) continue;
+    const bool first_operand = product(node.a).has_value();
+    const auto p = product(first_operand ? node.a : node.b);
+    if (!p) continue;
     const Value other = first_operand ? node.b : node.a;
-    const auto j = static_cast<std::size_t>(node_of(operand));
-    const bool by_constant = p->op == Op::kMulC;
-    Op fused = Op::kAdd;
+    const bool k = p->by_constant;
     switch (node.op) {
       case Op::kAdd:
-        fused = by_constant ? Op::kMulCAdd : Op::kMulAdd;
+        if (k) rewrite(node, Op::kMulCAdd, {p->x, other}, p->k, 0.0, p->node);
+        if (!k) rewrite(node, Op::kMulAdd, {p->x, p->y, other}, 0.0, 0.0, p->node);
         break;
       case Op::kSub:
-        fused = first_operand ? (by_constant ? Op::kMulCSub : Op::kMulSub)
-                              : (by_constant ? Op::kSubMulC : Op::kSubMul);
+        if (first_operand) {
+          if (k) rewrite(node, Op::kMulCSub, {p->x, other}, p->k, 0.0, p->node);
+          if (!k) rewrite(node, Op::kMulSub, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        } else {
+          if (k) rewrite(node, Op::kSubMulC, {p->x, other}, p->k, 0.0, p->node);
+          if (!k) rewrite(node, Op::kSubMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        }
         break;
       default:
-        fused = by_constant ? Op::kMulCMul : Op::kMulMul;
+        if (k) rewrite(node, Op::kMulCMul, {p->x, other}, p->k, 0.0, p->node);
+        if (!k) rewrite(node, Op::kMulMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
         break;
     }
-    // Operands: the product's, then the other one (kMulC's constant becomes imm).
-    const NodeData product_node = *p;
-    node.op = fused;
-    node.a = product_node.a;
-    if (by_constant) {
-      node.b = other;
-      node.c = {};
-      node.imm = product_node.imm;
-    } else {
-      node.b = product_node.b;
-      node.c = other;
-    }
-    live[j] = 0;
   }
-  // Second level: a*b ± P with P = c*d a product used only there (uses are unchanged by
-  // the first level: a fused product's operands are now used by its consumer instead).
+  // Second level: P ± Q of two products, where the first level fused P and Q is the
+  // remaining operand, a product used only there (uses are unchanged by the first level: a
+  // fused product's operands are now used by its consumer instead).
   for (std::size_t i = 0; i < count; ++i) {
     if (live[i] == 0) continue;
     NodeData& node = nodes_[i];
-    if (node.op != Op::kMulAdd && node.op != Op::kMulSub) continue;
-    const NodeData* p = product(node.c);
-    if (p == nullptr || p->op != Op::kMul) continue;
-    const auto j = static_cast<std::size_t>(node_of(node.c));
-    node.op = node.op == Op::kMulAdd ? Op::kMulMulAdd : Op::kMulMulSub;
-    node.c = p->a;
-    node.d = p->b;
-    live[j] = 0;
+    const NodeData n = node;
+    switch (n.op) {
+      case Op::kMulAdd:  // a*b + c
+        if (const auto q = product(n.c)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulCMulAdd, {q->x, n.a, n.b}, q->k, 0.0, q->node);
+          } else {
+            rewrite(node, Op::kMulMulAdd, {n.a, n.b, q->x, q->y}, 0.0, 0.0, q->node);
+          }
+        }
+        break;
+      case Op::kMulSub:  // a*b - c
+        if (const auto q = product(n.c)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulMulCSub, {n.a, n.b, q->x}, q->k, 0.0, q->node);
+          } else {
+            rewrite(node, Op::kMulMulSub, {n.a, n.b, q->x, q->y}, 0.0, 0.0, q->node);
+          }
+        }
+        break;
+      case Op::kSubMul:  // c - a*b
+        if (const auto q = product(n.c)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulCMulSub, {q->x, n.a, n.b}, q->k, 0.0, q->node);
+          } else {
+            rewrite(node, Op::kMulMulSub, {q->x, q->y, n.a, n.b}, 0.0, 0.0, q->node);
+          }
+        }
+        break;
+      case Op::kMulCAdd:  // a*imm + b
+        if (const auto q = product(n.b)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulCMulCAdd, {n.a, q->x}, n.imm, q->k, q->node);
+          } else {
+            rewrite(node, Op::kMulCMulAdd, {n.a, q->x, q->y}, n.imm, 0.0, q->node);
+          }
+        }
+        break;
+      case Op::kMulCSub:  // a*imm - b
+        if (const auto q = product(n.b)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulCMulCSub, {n.a, q->x}, n.imm, q->k, q->node);
+          } else {
+            rewrite(node, Op::kMulCMulSub, {n.a, q->x, q->y}, n.imm, 0.0, q->node);
+          }
+        }
+        break;
+      case Op::kSubMulC:  // b - a*imm
+        if (const auto q = product(n.b)) {
+          if (q->by_constant) {
+            rewrite(node, Op::kMulCMulCSub, {q->x, n.a}, q->k, n.imm, q->node);
+          } else {
+            rewrite(node, Op::kMulMulCSub, {q->x, q->y, n.a}, n.imm, 0.0, q->node);
+          }
+        }
+        break;
+      default:
+        break;
+    }
   }
+  // Third level: a*b + S with S = c*d + e*f (second level) used only there: the sum of
+  // three products (c*d + e*f) + a*b.
+  for (std::size_t i = 0; i < count; ++i) {
+    if (live[i] == 0 || nodes_[i].op != Op::kMulAdd) continue;
+    NodeData& node = nodes_[i];
+    const auto j = single_use(node.c, {Op::kMulMulAdd});
+    if (j < 0) continue;
+    const NodeData s = nodes_[static_cast<std::size_t>(j)];
+    rewrite(node,
+            Op::kDot3,
+            {s.a, s.b, s.c, s.d, node.a, node.b},
+            0.0,
+            0.0,
+            static_cast<std::size_t>(j));
+  }
+}
+
+namespace {
+
+// Cycles until an instruction's result can be used by the next instruction of the tape, on a
+// current x86 core: the store and the forwarded load of the register (about 7), then the
+// dependent operations of the kernel (about 4 each; more for division, square roots and
+// library functions).
+int latency(Op op) {
+  switch (op) {
+    case Op::kDiv:
+    case Op::kDivC:
+    case Op::kCDiv:
+    case Op::kSqrt:
+      return 20;
+    case Op::kAdd:
+    case Op::kSub:
+    case Op::kMul:
+    case Op::kNeg:
+    case Op::kSquare:
+    case Op::kAddC:
+    case Op::kSubC:
+    case Op::kCSub:
+    case Op::kMulC:
+    case Op::kAbs:
+    case Op::kMin:
+    case Op::kMax:
+    case Op::kSelect:
+    case Op::kSign:
+      return 11;
+    case Op::kDot3:
+      return 19;
+    default:
+      if (op >= Op::kMulAdd) return 15;
+      return 60;  // a library function: sin, exp, pow, ...
+  }
+}
+
+// Cycles an instruction occupies the core (its share of the machine's throughput): about a
+// dozen machine instructions for an arithmetic one, a hundred for a library function.
+int issue_cost(Op op) { return latency(op) >= 60 ? 25 : 3; }
+
+}  // namespace
+
+std::vector<std::size_t> TapeBuilder::schedule(const std::vector<char>& live,
+                                               const std::vector<std::ptrdiff_t>& partner) const {
+  const auto count = nodes_.size();
+  const auto first = static_cast<std::size_t>(Value::kFirstInstruction);
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  // The emitted instructions ("units"): live nodes except the second of a sine-cosine pair,
+  // which is computed by the first.
+  std::vector<std::size_t> unit_of(count, kNone);
+  std::vector<std::size_t> units;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (live[i] == 0) continue;
+    const auto other = partner[i];
+    if (other >= 0 && static_cast<std::size_t>(other) < i) {
+      unit_of[i] = static_cast<std::size_t>(other);
+      continue;
+    }
+    unit_of[i] = i;
+    units.push_back(i);
+  }
+  // Operands of the units: earlier units (the nodes are in a topological order).
+  std::vector<std::vector<std::size_t>> operands(count), users(count);
+  for (const std::size_t u : units) {
+    const NodeData& node = nodes_[u];
+    const int n = num_operands(node.op);
+    const Value* slots[6] = {&node.a, &node.b, &node.c, &node.d, &node.e, &node.f};
+    for (int k = 0; k < n; ++k) {
+      const Value& v = *slots[k];
+      if (v.constant || static_cast<std::size_t>(v.id) < first) continue;
+      const std::size_t p = unit_of[static_cast<std::size_t>(v.id) - first];
+      if (std::find(operands[u].begin(), operands[u].end(), p) == operands[u].end()) {
+        operands[u].push_back(p);
+        users[p].push_back(u);
+      }
+    }
+  }
+  // Height: the longest chain of latencies from a unit to the end of the program.
+  std::vector<int> height(count, 0);
+  for (auto it = units.rbegin(); it != units.rend(); ++it) {
+    int below = 0;
+    for (const std::size_t user : users[*it]) below = std::max(below, height[user]);
+    height[*it] = below + latency(nodes_[*it].op);
+  }
+  // List scheduling on a simple model of the core: at each step the ready unit (operands
+  // done by now) of the longest chain, else the one ready soonest. Dependent instructions
+  // are spread apart, so that the out-of-order core finds independent work while a result
+  // travels through memory; any order computes the same values.
+  std::vector<int> waiting(count, 0), ready_at(count, 0);
+  std::vector<std::size_t> ready, order;
+  for (const std::size_t u : units) {
+    waiting[u] = static_cast<int>(operands[u].size());
+    if (waiting[u] == 0) ready.push_back(u);
+  }
+  int now = 0;
+  while (!ready.empty()) {
+    auto best = ready.begin();
+    for (auto it = ready.begin(); it != ready.end(); ++it) {
+      const bool it_ready = ready_at[*it] <= now, best_ready = ready_at[*best] <= now;
+      if (it_ready != best_ready) {
+        if (it_ready) best = it;
+      } else if (it_ready ? height[*it] > height[*best]
+                          : std::tie(ready_at[*it], height[*best]) <
+                                std::tie(ready_at[*best], height[*it])) {
+        best = it;
+      }
+    }
+    const std::size_t u = *best;
+    ready.erase(best);
+    order.push_back(u);
+    now = std::max(now, ready_at[u]);
+    const int done = now + latency(nodes_[u].op);
+    now += issue_cost(nodes_[u].op);
+    for (const std::size_t user : users[u]) {
+      ready_at[user] = std::max(ready_at[user], done);
+      if (--waiting[user] == 0) ready.push_back(user);
+    }
+  }
+  return order;
 }
 
 Tape TapeBuilder::finish() {
@@ -635,6 +919,8 @@ Tape TapeBuilder::finish() {
     if (n >= 2 && node.b.constant) constant_reg(node.b.number);
     if (n >= 3 && node.c.constant) constant_reg(node.c.number);
     if (n >= 4 && node.d.constant) constant_reg(node.d.number);
+    if (n >= 5 && node.e.constant) constant_reg(node.e.number);
+    if (n >= 6 && node.f.constant) constant_reg(node.f.number);
   }
   for (const Value& v : outputs_) {
     if (v.constant) constant_reg(v.number);
@@ -664,18 +950,21 @@ Tape TapeBuilder::finish() {
     return id >= first ? reg[id - first] : v.id;
   };
   std::vector<Instruction> code;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (live[i] == 0) continue;
+  for (const std::size_t i : schedule(live, partner)) {
     const NodeData& node = nodes_[i];
     const auto other = partner[i];
-    if (other >= 0 && static_cast<std::size_t>(other) < i) continue;  // fused into `other`
     const int n = num_operands(node.op);
-    Instruction ins{
-        .op = node.op, .out = 0, .a = operand(node.a), .b = 0, .c = 0, .d = 0, .imm = node.imm};
+    Instruction ins;
+    ins.op = node.op;
+    ins.a = operand(node.a);
+    ins.imm = node.imm;
+    ins.imm2 = node.imm2;
     // Unused operand slots repeat a, a register that is always set.
     ins.b = n >= 2 ? operand(node.b) : ins.a;
     ins.c = n >= 3 ? operand(node.c) : ins.a;
     ins.d = n >= 4 ? operand(node.d) : ins.a;
+    ins.e = n >= 5 ? operand(node.e) : ins.a;
+    ins.f = n >= 6 ? operand(node.f) : ins.a;
     ins.out = next_register;
     if (other >= 0) {
       ins.op = Op::kSinCos;

@@ -85,23 +85,36 @@ enum class Op : std::uint8_t {
   kSubMulC,    ///< b - (a * imm)
   kMulMulAdd,  ///< (a * b) + (c * d)
   kMulMulSub,  ///< (a * b) - (c * d)
+  // The second level with a product by a constant (the Manutec r3's mass matrix and
+  // Coriolis terms are full of them: a*k + b*c), then sums of three products (the rows of
+  // the adjugate times a vector, a determinant) and the affine map of a constant-coefficient
+  // polynomial. Same exactness as above; imm2 is a second constant operand.
+  kMulCMulAdd,   ///< (a * imm) + (b * c)
+  kMulCMulSub,   ///< (a * imm) - (b * c)
+  kMulMulCSub,   ///< (a * b) - (c * imm)
+  kMulCMulCAdd,  ///< (a * imm) + (b * imm2)
+  kMulCMulCSub,  ///< (a * imm) - (b * imm2)
+  kMulCAddC,     ///< (a * imm) + imm2
+  kDot3,         ///< ((a * b) + (c * d)) + (e * f)
 };
 
 /// The name of an operation, for listings ("add", "sin", "mulc", ...).
 const char* to_string(Op op);
 
-/// Number of register operands of an operation (1 to 4).
+/// Number of register operands of an operation (1 to 6).
 int num_operands(Op op);
 
 /// True when an operation uses its constant operand `imm`.
 bool has_immediate(Op op);
 
-/// Number of elementary operations an instruction computes: 2 for kSinCos and the fused
-/// instructions, 1 for the others.
+/// True when an operation also uses its second constant operand `imm2`.
+bool has_second_immediate(Op op);
+
+/// Number of elementary operations an instruction computes: 2 for kSinCos, 2 to 5 for the
+/// fused instructions (the operations they compose), 1 for the others.
 int num_elementary(Op op);
 
-/// One instruction: registers[out] = op(registers[a], registers[b], registers[c],
-/// registers[d], imm)
+/// One instruction: registers[out] = op(registers[a], ..., registers[f], imm, imm2)
 /// (kSinCos also writes registers[out + 1]). Operand slots an operation does not use
 /// repeat a.
 struct Instruction {
@@ -110,8 +123,11 @@ struct Instruction {
   std::int32_t a = 0;
   std::int32_t b = 0;
   std::int32_t c = 0;
-  std::int32_t d = 0;  ///< the fourth operand of kMulMulAdd and kMulMulSub
+  std::int32_t d = 0;  ///< the fourth operand of kMulMulAdd, kMulMulSub and kDot3
+  std::int32_t e = 0;  ///< the fifth operand of kDot3
+  std::int32_t f = 0;  ///< the sixth operand of kDot3
   double imm = 0.0;
+  double imm2 = 0.0;  ///< the second constant of kMulCMulCAdd, kMulCMulCSub, kMulCAddC
 };
 
 namespace detail {
@@ -150,6 +166,19 @@ template <class T, class F>
   *out = f(*a, *b, *c, *d);
 }
 
+/// out = f(*a, ..., *f), in place as unary().
+template <class T, class F>
+[[gnu::always_inline]] inline void senary(T* __restrict out,
+                                          const T* __restrict a,
+                                          const T* __restrict b,
+                                          const T* __restrict c,
+                                          const T* __restrict d,
+                                          const T* __restrict e,
+                                          const T* __restrict f,
+                                          F function) {
+  *out = function(*a, *b, *c, *d, *e, *f);
+}
+
 /// out[0] = sin(*a), out[1] = cos(*a), in place as unary() (in one function, so that the
 /// compiler sees the two calls of one argument).
 template <class T>
@@ -172,6 +201,7 @@ template <Op kOp, class T>
   T* out = r + ins.out;
   [[maybe_unused]] const T* a = r + ins.a;
   [[maybe_unused]] const double imm = ins.imm;
+  [[maybe_unused]] const double imm2 = ins.imm2;
   if constexpr (kOp == Op::kAdd) {
     binary(out, a, r + ins.b, [](const T& x, const T& y) { return x + y; });
   } else if constexpr (kOp == Op::kSub) {
@@ -285,6 +315,35 @@ template <Op kOp, class T>
                r + ins.c,
                r + ins.d,
                [](const T& x, const T& y, const T& z, const T& w) { return x * y - z * w; });
+  } else if constexpr (kOp == Op::kMulCMulAdd) {
+    ternary(out, a, r + ins.b, r + ins.c, [imm](const T& x, const T& y, const T& z) {
+      return x * imm + y * z;
+    });
+  } else if constexpr (kOp == Op::kMulCMulSub) {
+    ternary(out, a, r + ins.b, r + ins.c, [imm](const T& x, const T& y, const T& z) {
+      return x * imm - y * z;
+    });
+  } else if constexpr (kOp == Op::kMulMulCSub) {
+    ternary(out, a, r + ins.b, r + ins.c, [imm](const T& x, const T& y, const T& z) {
+      return x * y - z * imm;
+    });
+  } else if constexpr (kOp == Op::kMulCMulCAdd) {
+    binary(out, a, r + ins.b, [imm, imm2](const T& x, const T& y) { return x * imm + y * imm2; });
+  } else if constexpr (kOp == Op::kMulCMulCSub) {
+    binary(out, a, r + ins.b, [imm, imm2](const T& x, const T& y) { return x * imm - y * imm2; });
+  } else if constexpr (kOp == Op::kMulCAddC) {
+    unary(out, a, [imm, imm2](const T& x) { return x * imm + imm2; });
+  } else if constexpr (kOp == Op::kDot3) {
+    senary(out,
+           a,
+           r + ins.b,
+           r + ins.c,
+           r + ins.d,
+           r + ins.e,
+           r + ins.f,
+           [](const T& x, const T& y, const T& z, const T& w, const T& u, const T& v) {
+             return x * y + z * w + u * v;
+           });
   } else {
     static_assert(kOp == Op::kAdd, "an operation without a kernel");
   }
@@ -336,7 +395,14 @@ template <Op kOp, class T>
   X(kMulCSub)                   \
   X(kSubMulC)                   \
   X(kMulMulAdd)                 \
-  X(kMulMulSub)
+  X(kMulMulSub)                 \
+  X(kMulCMulAdd)                \
+  X(kMulCMulSub)                \
+  X(kMulMulCSub)                \
+  X(kMulCMulCAdd)               \
+  X(kMulCMulCSub)               \
+  X(kMulCAddC)                  \
+  X(kDot3)
 
 /// Executes one instruction, dispatching on its operation.
 template <class T>
@@ -354,7 +420,7 @@ inline void execute(const Instruction& ins, T* r) {
 
 /// The operation of the instruction that ends every non-empty code of a Tape (one past
 /// the last Op): the threaded loop stops there without comparing addresses.
-inline constexpr auto kEndOfCode = static_cast<Op>(static_cast<int>(Op::kMulMulSub) + 1);
+inline constexpr auto kEndOfCode = static_cast<Op>(static_cast<int>(Op::kDot3) + 1);
 
 /// Executes the instructions from ip up to the kEndOfCode one on the registers r. With GCC
 /// and Clang by direct threading: every operation's code ends in its own jump to the next

@@ -10,8 +10,9 @@
 //     tape, and across the uses of a definition, which is compiled once per tape);
 //   - dead-code elimination: finish() keeps only what the outputs need;
 //   - fusion in finish(): a product used only by an addition, subtraction or product is
-//     computed in that instruction (kMulAdd, ...; exactly the same operations), and sin(x)
-//     and cos(x) of one x become one kSinCos.
+//     computed in that instruction (kMulAdd, ...; exactly the same operations), up to sums
+//     of three products (kDot3) and x*k1 + k2 (kMulCAddC); sin(x) and cos(x) of one x
+//     become one kSinCos.
 //
 //     class MyScope : public tomp::model::Scope { ... };   // "x" -> input 0
 //     tomp::model::TapeBuilder builder(1);
@@ -19,6 +20,7 @@
 //     tomp::model::Tape tape = builder.finish();
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -132,7 +134,8 @@ class TapeBuilder {
   /// A constant.
   static Value constant(double number) { return Value{.constant = true, .number = number}; }
   /// The value of op(a, b, c; imm), folded, simplified or shared where possible. Not for
-  /// kSinCos, kMulMulAdd, kMulMulSub (InvalidArgument): finish() forms them.
+  /// kSinCos and the fused instructions of more than 3 operands or of two constants
+  /// (InvalidArgument): finish() forms them.
   Value apply(Op op, Value a, Value b = {}, Value c = {}, double imm = 0.0);
 
   /// The ParseError for `what` at `column` of `expression`; when the error arises inside a
@@ -149,8 +152,9 @@ class TapeBuilder {
  private:
   struct NodeData {
     Op op = Op::kAdd;
-    Value a, b, c, d;  // d: kMulMulAdd and kMulMulSub only (formed by fuse())
+    Value a, b, c, d, e, f;  // d, e, f: fused instructions of 4 or 6 operands (fuse())
     double imm = 0.0;
+    double imm2 = 0.0;  // fused instructions of two constants (fuse())
   };
   using Key =
       std::tuple<int, int, int, int, std::uint64_t, std::uint64_t, std::uint64_t, std::uint64_t>;
@@ -159,8 +163,11 @@ class TapeBuilder {
   Value compile_name(const Expression& expression, const Node& node, const Scope& scope);
   Value compile_call(const Expression& expression, const Node& node, const Scope& scope);
   Value emit(Op op, Value a, Value b, Value c, double imm);
-  // Fuses products into the one operation that uses them (kMulAdd, ...), see tape.hpp.
+  // Fuses products into the one operation that uses them (kMulAdd, ..., kDot3), see tape.hpp.
   void fuse(std::vector<char>& live);
+  // The order of the live instructions on the tape (partner: the sine-cosine pairs).
+  std::vector<std::size_t> schedule(const std::vector<char>& live,
+                                    const std::vector<std::ptrdiff_t>& partner) const;
 
   int num_inputs_ = 0;
   std::vector<NodeData> nodes_;  // the instructions; node id kFirstInstruction + index
