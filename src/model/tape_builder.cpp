@@ -285,7 +285,8 @@ std::string Tape::listing() const {
   return text;
 }
 
-TapeBuilder::TapeBuilder(int num_inputs) : num_inputs_(num_inputs) {}
+TapeBuilder::TapeBuilder(int num_inputs, TapeOptions options)
+    : num_inputs_(num_inputs), options_(options) {}
 
 Value TapeBuilder::input(int i) {
   num_inputs_ = std::max(num_inputs_, i + 1);
@@ -668,7 +669,9 @@ void TapeBuilder::fuse(std::vector<char>& live) {
   }
   // Second level: P ± Q of two products, where the first level fused P and Q is the
   // remaining operand, a product used only there (uses are unchanged by the first level: a
-  // fused product's operands are now used by its consumer instead).
+  // fused product's operands are now used by its consumer instead). c - a*b and b - a*k
+  // have no second level: had their c or b been such a product, the first level would have
+  // fused it (the first operand is tried first).
   for (std::size_t i = 0; i < count; ++i) {
     if (live[i] == 0) continue;
     NodeData& node = nodes_[i];
@@ -692,15 +695,6 @@ void TapeBuilder::fuse(std::vector<char>& live) {
           }
         }
         break;
-      case Op::kSubMul:  // c - a*b
-        if (const auto q = product(n.c)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulCMulSub, {q->x, n.a, n.b}, q->k, 0.0, q->node);
-          } else {
-            rewrite(node, Op::kMulMulSub, {q->x, q->y, n.a, n.b}, 0.0, 0.0, q->node);
-          }
-        }
-        break;
       case Op::kMulCAdd:  // a*imm + b
         if (const auto q = product(n.b)) {
           if (q->by_constant) {
@@ -716,15 +710,6 @@ void TapeBuilder::fuse(std::vector<char>& live) {
             rewrite(node, Op::kMulCMulCSub, {n.a, q->x}, n.imm, q->k, q->node);
           } else {
             rewrite(node, Op::kMulCMulSub, {n.a, q->x, q->y}, n.imm, 0.0, q->node);
-          }
-        }
-        break;
-      case Op::kSubMulC:  // b - a*imm
-        if (const auto q = product(n.b)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulCMulCSub, {q->x, n.a}, q->k, n.imm, q->node);
-          } else {
-            rewrite(node, Op::kMulMulCSub, {q->x, q->y, n.a}, n.imm, 0.0, q->node);
           }
         }
         break;
@@ -810,6 +795,7 @@ std::vector<std::size_t> TapeBuilder::schedule(const std::vector<char>& live,
     unit_of[i] = i;
     units.push_back(i);
   }
+  if (!options_.schedule) return units;
   // Operands of the units: earlier units (the nodes are in a topological order).
   std::vector<std::vector<std::size_t>> operands(count), users(count);
   for (const std::size_t u : units) {
@@ -894,7 +880,7 @@ Tape TapeBuilder::finish() {
     if (n >= 3) mark(node.c);
     if (n >= 4) mark(node.d);
   }
-  fuse(live);
+  if (options_.fuse) fuse(live);
   std::vector<int> used_inputs;
   for (int i = 0; i < num_inputs_; ++i) {
     if (live_input[static_cast<std::size_t>(i)] != 0) used_inputs.push_back(i);
@@ -928,7 +914,7 @@ Tape TapeBuilder::finish() {
   // sin(x) and cos(x) of the same x become one kSinCos at the first of the two (x is
   // defined before both); `partner` maps each to the other, -1 for the rest.
   std::vector<std::ptrdiff_t> partner(count, -1);
-  {
+  if (options_.fuse) {
     std::map<int, std::size_t> sine, cosine;  // operand id -> live node
     for (std::size_t i = 0; i < count; ++i) {
       const NodeData& node = nodes_[i];

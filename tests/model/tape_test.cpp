@@ -5,8 +5,12 @@
 // on dual numbers.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
+#include <random>
 #include <string>
 #include <thread>
 #include <tomp/ad.hpp>
@@ -50,12 +54,14 @@ class TestScope : public Scope {
   std::map<std::string, Expression> definitions_;
 };
 
-Tape compile(const std::vector<std::string>& texts, const TestScope& scope = TestScope()) {
+Tape compile(const std::vector<std::string>& texts,
+             const TestScope& scope = TestScope(),
+             tomp::model::TapeOptions options = {}) {
   std::vector<Expression> expressions;
   for (const std::string& text : texts) {
     expressions.push_back(parse_expression(text, "m.toml", "dynamics.x"));
   }
-  TapeBuilder builder(3);
+  TapeBuilder builder(3, options);
   for (const Expression& e : expressions) builder.add_output(builder.compile(e, scope));
   return builder.finish();
 }
@@ -335,6 +341,225 @@ TEST(Tape, SineAndCosineOfOneArgumentAreOneInstruction) {
   EXPECT_THROW(builder.apply(Op::kSinCos, builder.input(0)), tomp::InvalidArgument);
   EXPECT_THROW(builder.apply(Op::kMulMulAdd, builder.input(0), builder.input(0), builder.input(0)),
                tomp::InvalidArgument);
+}
+
+TEST(Tape, ProductsOfConstantsSquaresAndThreeProductsFuse) {
+  // x*x (and x^2, pow(x, 2)) is a product like any other.
+  EXPECT_EQ(ops_of("x*x - y"), std::vector<Op>{Op::kMulSub});
+  EXPECT_EQ(ops_of("x^2 + y"), std::vector<Op>{Op::kMulAdd});
+  EXPECT_EQ(ops_of("pow(x, 2) + y"), std::vector<Op>{Op::kMulAdd});
+  EXPECT_EQ(compile({"y*z - x^2"}).listing(), "r3 = mulmulsub r1 r2 r0 r0\nout0 = r3\n");
+  // Second level with a product by a constant, whichever operand it is.
+  EXPECT_EQ(ops_of("2*x + y*z"), std::vector<Op>{Op::kMulCMulAdd});
+  EXPECT_EQ(ops_of("x*y + 2*z"), std::vector<Op>{Op::kMulCMulAdd});
+  EXPECT_EQ(ops_of("2*x - y*z"), std::vector<Op>{Op::kMulCMulSub});
+  EXPECT_EQ(ops_of("x*y - 2*z"), std::vector<Op>{Op::kMulMulCSub});
+  EXPECT_EQ(compile({"x*y + 2*z"}).listing(), "r3 = mulcmuladd r2 r0 r1 2\nout0 = r3\n");
+  EXPECT_EQ(compile({"2*x - 3*y"}).listing(), "r3 = mulcmulcsub r0 r1 2 3\nout0 = r3\n");
+  EXPECT_EQ(ops_of("2*x + 3*y"), std::vector<Op>{Op::kMulCMulCAdd});
+  // x*k1 ± k2 (x - k is x + -k exactly); k2 - x*k1 stays two instructions.
+  EXPECT_EQ(compile({"x*2 - 3"}).listing(), "r3 = mulcaddc r0 2 -3\nout0 = r3\n");
+  EXPECT_EQ(ops_of("3 + 2*x"), std::vector<Op>{Op::kMulCAddC});
+  EXPECT_EQ(ops_of("3 - 2*x"), (std::vector<Op>{Op::kMulC, Op::kCSub}));
+  // Sums of three products, however parenthesized, as long as two products come first.
+  EXPECT_EQ(ops_of("x*y + y*z + z*x"), std::vector<Op>{Op::kDot3});
+  EXPECT_EQ(ops_of("x*y + (y*z + z*x)"), std::vector<Op>{Op::kDot3});
+  EXPECT_EQ(ops_of("x*y - y*z + z*x"), (std::vector<Op>{Op::kMulMulSub, Op::kMulAdd}));
+  const Tape dot = compile({"x*y + y*z + z*x"});
+  EXPECT_EQ(dot.listing(), "r3 = dot3 r0 r1 r1 r2 r0 r2\nout0 = r3\n");
+  EXPECT_EQ(dot.num_operations(), 5);
+  // A sum used twice stays: the last product is added in an instruction of its own.
+  EXPECT_EQ(compile({"x*y + y*z + z*x", "x*y + y*z"}).num_instructions(), 2);
+  // Formed by finish() only.
+  TapeBuilder builder(1);
+  EXPECT_THROW(builder.apply(Op::kMulCAddC, builder.input(0)), tomp::InvalidArgument);
+  EXPECT_THROW(builder.apply(Op::kMulCMulCAdd, builder.input(0), builder.input(0)),
+               tomp::InvalidArgument);
+}
+
+TEST(Tape, NewFusedInstructionsAreExact) {
+  expect_exact("x*x - y", [](const auto& x, const auto& y, const auto&) { return x * x - y; });
+  expect_exact("y*z - x^2",
+               [](const auto& x, const auto& y, const auto& z) { return y * z - x * x; });
+  expect_exact("0.3*x + y*z",
+               [](const auto& x, const auto& y, const auto& z) { return 0.3 * x + y * z; });
+  expect_exact("x*y + 0.3*z",
+               [](const auto& x, const auto& y, const auto& z) { return x * y + 0.3 * z; });
+  expect_exact("0.3*x - y*z",
+               [](const auto& x, const auto& y, const auto& z) { return 0.3 * x - y * z; });
+  expect_exact("x*y - 0.3*z",
+               [](const auto& x, const auto& y, const auto& z) { return x * y - 0.3 * z; });
+  expect_exact("0.3*x + 0.7*y",
+               [](const auto& x, const auto& y, const auto&) { return 0.3 * x + 0.7 * y; });
+  expect_exact("0.3*x - 0.7*y",
+               [](const auto& x, const auto& y, const auto&) { return 0.3 * x - 0.7 * y; });
+  expect_exact("x*0.3 + 0.1",
+               [](const auto& x, const auto&, const auto&) { return x * 0.3 + 0.1; });
+  expect_exact("x*0.3 - 0.1",
+               [](const auto& x, const auto&, const auto&) { return x * 0.3 - 0.1; });
+  expect_exact("x*y + y*z + z*x",
+               [](const auto& x, const auto& y, const auto& z) { return x * y + y * z + z * x; });
+  expect_exact("x*y + (y*z + z*x)",
+               [](const auto& x, const auto& y, const auto& z) { return x * y + (y * z + z * x); });
+}
+
+// Equal values, with NaN equal to NaN and the sign of zero compared.
+bool same(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+}
+
+// The tape of `outputs` (with definitions) optimized against the plain program
+// (TapeOptions{false, false}): every instruction's operands defined before it, and on double,
+// Dual<3> and Dual<16> the same values and derivatives bit for bit, at ordinary points and
+// at signed zeros, infinities, NaN and a subnormal.
+void expect_same_as_plain(const std::vector<std::string>& outputs,
+                          const std::map<std::string, std::string>& definitions = {}) {
+  const TestScope scope(definitions);
+  const Tape tape = compile(outputs, scope);
+  const Tape plain = compile(outputs, scope, {.fuse = false, .schedule = false});
+  ASSERT_LE(tape.num_instructions(), plain.num_instructions());
+  EXPECT_EQ(tape.num_operations(), plain.num_operations());
+  for (const auto& ins : tape.code()) {
+    for (const int operand : {ins.a, ins.b, ins.c, ins.d, ins.e, ins.f}) {
+      EXPECT_LT(operand, ins.out) << tape.listing();
+    }
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::array<double, 3>> points = {{0.7, -1.3, 2.1},
+                                                     {-0.0, 0.0, 1.0},
+                                                     {0.0, -0.0, -0.0},
+                                                     {nan, 1.0, 2.0},
+                                                     {inf, -2.0, 0.5},
+                                                     {1e-310, 3.0, -inf},
+                                                     {-4.5, 1e300, 0.25}};
+  const auto n = static_cast<std::size_t>(tape.num_outputs());
+  auto check = [&]<class D>(D) {
+    for (const auto& point : points) {
+      D in[3];
+      for (int i = 0; i < 3; ++i) in[i] = D::variable(point[static_cast<std::size_t>(i)], i);
+      std::vector<D> a(n), b(n);
+      tape.evaluate<D>([&](int i) -> const D& { return in[i]; }, a.data());
+      plain.evaluate<D>([&](int i) -> const D& { return in[i]; }, b.data());
+      for (std::size_t k = 0; k < n; ++k) {
+        EXPECT_TRUE(same(a[k].value(), b[k].value()))
+            << "output " << k << " at " << point[0] << ", " << point[1] << ", " << point[2];
+        for (int i = 0; i < D::num_directions(); ++i) {
+          EXPECT_TRUE(same(a[k].derivative(i), b[k].derivative(i)))
+              << "output " << k << " direction " << i << " at " << point[0] << ", " << point[1]
+              << ", " << point[2];
+        }
+      }
+    }
+  };
+  for (const auto& point : points) {
+    std::vector<double> a(n), b(n);
+    tape.evaluate<double>([&](int i) { return point[static_cast<std::size_t>(i)]; }, a.data());
+    plain.evaluate<double>([&](int i) { return point[static_cast<std::size_t>(i)]; }, b.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      EXPECT_TRUE(same(a[k], b[k])) << "output " << k << ": " << a[k] << " vs " << b[k] << " at "
+                                    << point[0] << ", " << point[1] << ", " << point[2];
+    }
+  }
+  check(tomp::ad::Dual<3>());
+  check(tomp::ad::Dual<16>());
+}
+
+TEST(Tape, OptimizedTapeEqualsThePlainProgram) {
+  // The structure of the Manutec r3 model (examples/manutec-r3.toml): a mass matrix of sines
+  // and cosines, Coriolis terms, and the solve by the symmetric adjugate.
+  const std::map<std::string, std::string> robot = {
+      {"s2", "sin(y)"},
+      {"c2", "cos(y)"},
+      {"s23", "sin(y + z)"},
+      {"c23", "cos(y + z)"},
+      {"m11", "2.1 + 0.7*s2*s2 + 0.3*s23*s23 + 2.0*0.4*s2*s23"},
+      {"m12", "-0.46*c2 + 0.33*c23"},
+      {"m22", "3.3 + 2.0*0.4*cos(z)"},
+      {"d2", "0.7*(2.0*s2*c2) + 0.3*(2.0*s23*c23) + 2.0*0.4*(s2*c23 + c2*s23)"},
+      {"b1", "945*x - d2*x*y + 0.46*s2*y*y"},
+      {"b2", "1890*z + 0.5*d2*x*x - 9.81*(0.7*s2 + 0.3*s23)"},
+      {"k11", "m22*1.2 - 0.4*0.4"},
+      {"k12", "0.33*c23*m12 - m12*1.2"},
+      {"k22", "m11*1.2 - m12*m12"},
+      {"det", "m11*k11 + m12*k12 + m12*k22"},
+  };
+  expect_same_as_plain({"(k11*b1 + k12*b2)/det", "(k12*b1 + k22*b2 + k11*b2)/det", "x*y"}, robot);
+  expect_same_as_plain({"x*2 - 3",
+                        "3 + 0*x",
+                        "x*x - y",
+                        "x^2 + pow(y, 2)*z - 2*x*y",
+                        "0.5*x + 0.25*y - 0.125*z",
+                        "-x*y - z",
+                        "x*y - 3*z + sin(x)*cos(x)"});
+  // Random expressions of products, sums and functions, with shared definitions.
+  std::mt19937 rng(20261220);
+  const char* leaves[] = {"x", "y", "z", "2", "0.5", "-3", "1.7", "a", "b"};
+  std::function<std::string(int, int)> random_expression = [&](int depth,
+                                                               int num_leaves) -> std::string {
+    if (depth == 0 || rng() % 5 == 0) return leaves[rng() % static_cast<unsigned>(num_leaves)];
+    const std::string l = random_expression(depth - 1, num_leaves);
+    switch (rng() % 9) {
+      case 0:
+        return "(" + l + " + " + random_expression(depth - 1, num_leaves) + ")";
+      case 1:
+        return "(" + l + " - " + random_expression(depth - 1, num_leaves) + ")";
+      case 2:
+      case 3:
+      case 4:
+        return "(" + l + " * " + random_expression(depth - 1, num_leaves) + ")";
+      case 5:
+        return "(" + l + " / " + random_expression(depth - 1, num_leaves) + ")";
+      case 6:
+        return "sin(" + l + ")";
+      case 7:
+        return "cos(" + l + ")";
+      default:
+        return "(" + l + ")^2";
+    }
+  };
+  for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE(trial);
+    const std::map<std::string, std::string> definitions = {{"a", random_expression(4, 7)},
+                                                            {"b", random_expression(4, 8)}};
+    expect_same_as_plain(
+        {random_expression(5, 9), random_expression(5, 9), random_expression(3, 9)}, definitions);
+  }
+}
+
+TEST(Tape, SchedulingSpreadsDependentInstructions) {
+  // Program order: the three products of one chain, then exp and sin. Scheduled: exp and
+  // sin first (the longest latencies), then the chain.
+  const std::vector<std::string> outputs = {"x*y*z*x", "exp(z)", "sin(y)"};
+  EXPECT_EQ(compile(outputs, TestScope(), {.fuse = false, .schedule = false}).listing(),
+            "r3 = mul r0 r1\n"
+            "r4 = mul r2 r3\n"
+            "r5 = mul r0 r4\n"
+            "r6 = exp r2\n"
+            "r7 = sin r1\n"
+            "out0 = r5\n"
+            "out1 = r6\n"
+            "out2 = r7\n");
+  EXPECT_EQ(compile(outputs, TestScope(), {.fuse = false}).listing(),
+            "r3 = exp r2\n"
+            "r4 = sin r1\n"
+            "r5 = mul r0 r1\n"
+            "r6 = mul r2 r5\n"
+            "r7 = mul r0 r6\n"
+            "out0 = r7\n"
+            "out1 = r3\n"
+            "out2 = r4\n");
+  // Two independent chains of products are interleaved: each product's operand has had the
+  // time of another instruction to arrive.
+  EXPECT_EQ(compile({"x*y*y*z", "z*x*x*y"}, TestScope(), {.fuse = false}).listing(),
+            "r3 = mul r0 r1\n"
+            "r4 = mul r0 r2\n"
+            "r5 = mul r1 r3\n"
+            "r6 = mul r0 r4\n"
+            "r7 = mul r2 r5\n"
+            "r8 = mul r1 r6\n"
+            "out0 = r7\n"
+            "out1 = r8\n");
 }
 
 TEST(Tape, ConcurrentEvaluationIsSafe) {

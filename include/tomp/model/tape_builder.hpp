@@ -113,12 +113,22 @@ class Scope {
 /// chain of definitions adds up). A deeper one is an input error naming the definitions.
 inline constexpr int kMaxCompileDepth = 4 * kMaxExpressionDepth;
 
+/// The optimizations of TapeBuilder::finish() that do not change a single value (all on by
+/// default). Switched off, the tape is the plain program: the reference the tests compare
+/// the optimized tapes with, bit for bit.
+struct TapeOptions {
+  /// Fused instructions (kMulAdd, ..., kDot3, kMulCAddC) and kSinCos pairs.
+  bool fuse = true;
+  /// List scheduling: the instructions reordered so that dependent ones are apart.
+  bool schedule = true;
+};
+
 /// Compiles expressions into one Tape; see the header comment.
 class TapeBuilder {
  public:
   /// A builder for a tape with (at least) num_inputs inputs; input(i) with a larger i adds
   /// inputs (an endpoint tape learns its interior events while compiling).
-  explicit TapeBuilder(int num_inputs);
+  explicit TapeBuilder(int num_inputs, TapeOptions options = {});
 
   /// Checks and compiles `expression` in `scope`. Throws ParseError for an unknown name or
   /// function, a wrong number of arguments, a name the scope forbids, or a cycle among
@@ -165,11 +175,13 @@ class TapeBuilder {
   Value emit(Op op, Value a, Value b, Value c, double imm);
   // Fuses products into the one operation that uses them (kMulAdd, ..., kDot3), see tape.hpp.
   void fuse(std::vector<char>& live);
-  // The order of the live instructions on the tape (partner: the sine-cosine pairs).
+  // The order of the live instructions on the tape (partner: the sine-cosine pairs); the
+  // program order without options_.schedule.
   std::vector<std::size_t> schedule(const std::vector<char>& live,
                                     const std::vector<std::ptrdiff_t>& partner) const;
 
   int num_inputs_ = 0;
+  TapeOptions options_;
   std::vector<NodeData> nodes_;  // the instructions; node id kFirstInstruction + index
   std::map<Key, int> known_;     // CSE: operation and operands -> node
   std::vector<Value> outputs_;
