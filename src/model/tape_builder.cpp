@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <initializer_list>
 #include <optional>
+#include <queue>
 
 #include "tomp/error.hpp"
 
@@ -819,38 +820,39 @@ std::vector<std::size_t> TapeBuilder::schedule(const std::vector<char>& live,
     for (const std::size_t user : users[*it]) below = std::max(below, height[user]);
     height[*it] = below + latency(nodes_[*it].op);
   }
-  // List scheduling on a simple model of the core: at each step the ready unit (operands
-  // done by now) of the longest chain, else the one ready soonest. Dependent instructions
-  // are spread apart, so that the out-of-order core finds independent work while a result
-  // travels through memory; any order computes the same values.
+  // List scheduling on a simple model of the core: at each step the available unit
+  // (operands done by now) of the longest chain (ties: program order), else time advances
+  // to the next unit's operands. Dependent instructions are spread apart, so that the
+  // out-of-order core finds independent work while a result travels through memory; any
+  // order computes the same values. O(n log n) with two heaps.
   std::vector<int> waiting(count, 0), ready_at(count, 0);
-  std::vector<std::size_t> ready, order;
+  auto longer = [&](std::size_t x, std::size_t y) {  // priority_queue: "less" puts y first
+    return std::tie(height[x], y) < std::tie(height[y], x);
+  };
+  auto later = [&](std::size_t x, std::size_t y) { return ready_at[x] > ready_at[y]; };
+  std::priority_queue<std::size_t, std::vector<std::size_t>, decltype(longer)> available(longer);
+  std::priority_queue<std::size_t, std::vector<std::size_t>, decltype(later)> pending(later);
   for (const std::size_t u : units) {
     waiting[u] = static_cast<int>(operands[u].size());
-    if (waiting[u] == 0) ready.push_back(u);
+    if (waiting[u] == 0) available.push(u);
   }
+  std::vector<std::size_t> order;
+  order.reserve(units.size());
   int now = 0;
-  while (!ready.empty()) {
-    auto best = ready.begin();
-    for (auto it = ready.begin(); it != ready.end(); ++it) {
-      const bool it_ready = ready_at[*it] <= now, best_ready = ready_at[*best] <= now;
-      if (it_ready != best_ready) {
-        if (it_ready) best = it;
-      } else if (it_ready ? height[*it] > height[*best]
-                          : std::tie(ready_at[*it], height[*best]) <
-                                std::tie(ready_at[*best], height[*it])) {
-        best = it;
-      }
+  while (!available.empty() || !pending.empty()) {
+    if (available.empty()) now = std::max(now, ready_at[pending.top()]);
+    while (!pending.empty() && ready_at[pending.top()] <= now) {
+      available.push(pending.top());
+      pending.pop();
     }
-    const std::size_t u = *best;
-    ready.erase(best);
+    const std::size_t u = available.top();
+    available.pop();
     order.push_back(u);
-    now = std::max(now, ready_at[u]);
     const int done = now + latency(nodes_[u].op);
     now += issue_cost(nodes_[u].op);
     for (const std::size_t user : users[u]) {
       ready_at[user] = std::max(ready_at[user], done);
-      if (--waiting[user] == 0) ready.push_back(user);
+      if (--waiting[user] == 0) pending.push(user);
     }
   }
   return order;
