@@ -155,28 +155,12 @@ template <class T, class F>
   *out = f(*a, *b, *c);
 }
 
-/// out = f(*a, *b, *c, *d), in place as unary().
-template <class T, class F>
-[[gnu::always_inline]] inline void quaternary(T* __restrict out,
-                                              const T* __restrict a,
-                                              const T* __restrict b,
-                                              const T* __restrict c,
-                                              const T* __restrict d,
-                                              F f) {
-  *out = f(*a, *b, *c, *d);
-}
-
-/// out = f(*a, ..., *f), in place as unary().
-template <class T, class F>
-[[gnu::always_inline]] inline void senary(T* __restrict out,
-                                          const T* __restrict a,
-                                          const T* __restrict b,
-                                          const T* __restrict c,
-                                          const T* __restrict d,
-                                          const T* __restrict e,
-                                          const T* __restrict f,
-                                          F function) {
-  *out = function(*a, *b, *c, *d, *e, *f);
+/// out = f(*a, *b, ...) of four or more operands, in place as unary().
+template <class T, class F, class... Operands>
+[[gnu::always_inline]] inline void nary(T* __restrict out,
+                                        F f,
+                                        const Operands* __restrict... operands) {
+  *out = f(*operands...);
 }
 
 /// out[0] = sin(*a), out[1] = cos(*a), in place as unary() (in one function, so that the
@@ -302,19 +286,21 @@ template <Op kOp, class T>
   } else if constexpr (kOp == Op::kSubMulC) {
     binary(out, a, r + ins.b, [imm](const T& x, const T& y) { return y - x * imm; });
   } else if constexpr (kOp == Op::kMulMulAdd) {
-    quaternary(out,
-               a,
-               r + ins.b,
-               r + ins.c,
-               r + ins.d,
-               [](const T& x, const T& y, const T& z, const T& w) { return x * y + z * w; });
+    nary(
+        out,
+        [](const T& x, const T& y, const T& z, const T& w) { return x * y + z * w; },
+        a,
+        r + ins.b,
+        r + ins.c,
+        r + ins.d);
   } else if constexpr (kOp == Op::kMulMulSub) {
-    quaternary(out,
-               a,
-               r + ins.b,
-               r + ins.c,
-               r + ins.d,
-               [](const T& x, const T& y, const T& z, const T& w) { return x * y - z * w; });
+    nary(
+        out,
+        [](const T& x, const T& y, const T& z, const T& w) { return x * y - z * w; },
+        a,
+        r + ins.b,
+        r + ins.c,
+        r + ins.d);
   } else if constexpr (kOp == Op::kMulCMulAdd) {
     ternary(out, a, r + ins.b, r + ins.c, [imm](const T& x, const T& y, const T& z) {
       return x * imm + y * z;
@@ -334,16 +320,17 @@ template <Op kOp, class T>
   } else if constexpr (kOp == Op::kMulCAddC) {
     unary(out, a, [imm, imm2](const T& x) { return x * imm + imm2; });
   } else if constexpr (kOp == Op::kDot3) {
-    senary(out,
-           a,
-           r + ins.b,
-           r + ins.c,
-           r + ins.d,
-           r + ins.e,
-           r + ins.f,
-           [](const T& x, const T& y, const T& z, const T& w, const T& u, const T& v) {
-             return x * y + z * w + u * v;
-           });
+    nary(
+        out,
+        [](const T& x, const T& y, const T& z, const T& w, const T& u, const T& v) {
+          return x * y + z * w + u * v;
+        },
+        a,
+        r + ins.b,
+        r + ins.c,
+        r + ins.d,
+        r + ins.e,
+        r + ins.f);
   } else {
     static_assert(kOp == Op::kAdd, "an operation without a kernel");
   }
