@@ -650,21 +650,33 @@ void TapeBuilder::fuse(std::vector<char>& live) {
     const bool k = p->by_constant;
     switch (node.op) {
       case Op::kAdd:
-        if (k) rewrite(node, Op::kMulCAdd, {p->x, other}, p->k, 0.0, p->node);
-        if (!k) rewrite(node, Op::kMulAdd, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        if (k) {
+          rewrite(node, Op::kMulCAdd, {p->x, other}, p->k, 0.0, p->node);
+        } else {
+          rewrite(node, Op::kMulAdd, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        }
         break;
       case Op::kSub:
         if (first_operand) {
-          if (k) rewrite(node, Op::kMulCSub, {p->x, other}, p->k, 0.0, p->node);
-          if (!k) rewrite(node, Op::kMulSub, {p->x, p->y, other}, 0.0, 0.0, p->node);
+          if (k) {
+            rewrite(node, Op::kMulCSub, {p->x, other}, p->k, 0.0, p->node);
+          } else {
+            rewrite(node, Op::kMulSub, {p->x, p->y, other}, 0.0, 0.0, p->node);
+          }
         } else {
-          if (k) rewrite(node, Op::kSubMulC, {p->x, other}, p->k, 0.0, p->node);
-          if (!k) rewrite(node, Op::kSubMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
+          if (k) {
+            rewrite(node, Op::kSubMulC, {p->x, other}, p->k, 0.0, p->node);
+          } else {
+            rewrite(node, Op::kSubMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
+          }
         }
         break;
       default:
-        if (k) rewrite(node, Op::kMulCMul, {p->x, other}, p->k, 0.0, p->node);
-        if (!k) rewrite(node, Op::kMulMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        if (k) {
+          rewrite(node, Op::kMulCMul, {p->x, other}, p->k, 0.0, p->node);
+        } else {
+          rewrite(node, Op::kMulMul, {p->x, p->y, other}, 0.0, 0.0, p->node);
+        }
         break;
     }
   }
@@ -676,47 +688,50 @@ void TapeBuilder::fuse(std::vector<char>& live) {
   for (std::size_t i = 0; i < count; ++i) {
     if (live[i] == 0) continue;
     NodeData& node = nodes_[i];
-    const NodeData n = node;
-    switch (n.op) {
-      case Op::kMulAdd:  // a*b + c
-        if (const auto q = product(n.c)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulCMulAdd, {q->x, n.a, n.b}, q->k, 0.0, q->node);
-          } else {
-            rewrite(node, Op::kMulMulAdd, {n.a, n.b, q->x, q->y}, 0.0, 0.0, q->node);
-          }
-        }
+    Product p;  // the product the first level fused
+    Value rest;
+    switch (node.op) {
+      case Op::kMulAdd:
+      case Op::kMulSub:
+        p = Product{.x = node.a, .y = node.b, .by_constant = false, .k = 0.0, .node = 0};
+        rest = node.c;
         break;
-      case Op::kMulSub:  // a*b - c
-        if (const auto q = product(n.c)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulMulCSub, {n.a, n.b, q->x}, q->k, 0.0, q->node);
-          } else {
-            rewrite(node, Op::kMulMulSub, {n.a, n.b, q->x, q->y}, 0.0, 0.0, q->node);
-          }
-        }
-        break;
-      case Op::kMulCAdd:  // a*imm + b
-        if (const auto q = product(n.b)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulCMulCAdd, {n.a, q->x}, n.imm, q->k, q->node);
-          } else {
-            rewrite(node, Op::kMulCMulAdd, {n.a, q->x, q->y}, n.imm, 0.0, q->node);
-          }
-        }
-        break;
-      case Op::kMulCSub:  // a*imm - b
-        if (const auto q = product(n.b)) {
-          if (q->by_constant) {
-            rewrite(node, Op::kMulCMulCSub, {n.a, q->x}, n.imm, q->k, q->node);
-          } else {
-            rewrite(node, Op::kMulCMulSub, {n.a, q->x, q->y}, n.imm, 0.0, q->node);
-          }
-        }
+      case Op::kMulCAdd:
+      case Op::kMulCSub:
+        p = Product{.x = node.a, .y = {}, .by_constant = true, .k = node.imm, .node = 0};
+        rest = node.b;
         break;
       default:
-        break;
+        continue;
     }
+    auto q = product(rest);
+    if (!q) continue;
+    const bool subtract = node.op == Op::kMulSub || node.op == Op::kMulCSub;
+    const std::size_t absorbed = q->node;
+    // a*b + c*k is computed as c*k + a*b (addition commutes bit for bit).
+    if (!subtract && !p.by_constant && q->by_constant) std::swap(p, *q);
+    // [subtract][p by a constant][q by a constant]; a*b + c*k never occurs (swapped).
+    static constexpr Op kFused[2][2][2] = {
+        {{Op::kMulMulAdd, Op::kMulCMulAdd}, {Op::kMulCMulAdd, Op::kMulCMulCAdd}},
+        {{Op::kMulMulSub, Op::kMulMulCSub}, {Op::kMulCMulSub, Op::kMulCMulCSub}}};
+    Value operands[4] = {};  // the registers of p, then of q
+    double constants[2] = {0.0, 0.0};
+    int used_operands = 0, used_constants = 0;
+    for (const Product* factor : {&p, &*q}) {
+      operands[used_operands++] = factor->x;
+      if (factor->by_constant) {
+        constants[used_constants++] = factor->k;
+      } else {
+        operands[used_operands++] = factor->y;
+      }
+    }
+    const Op op = kFused[subtract ? 1 : 0][p.by_constant ? 1 : 0][q->by_constant ? 1 : 0];
+    rewrite(node,
+            op,
+            {operands[0], operands[1], operands[2], operands[3]},
+            constants[0],
+            constants[1],
+            absorbed);
   }
   // Third level: a*b + S with S = c*d + e*f (second level) used only there: the sum of
   // three products (c*d + e*f) + a*b.
