@@ -230,6 +230,10 @@ SlsqpSummary run_slsqp(const NlpProblem& problem,
     // dependent (slsqp.md §12.4, §12.8).
     solver_options.dependency_tolerance =
         std::max(options.dependency_tolerance, 100.0 * options.finite_difference_step);
+    // The sizing of B takes y's / s'Bs at face value; with difference gradients y carries
+    // their error, and near a degenerate minimum (HS46) B shrank to that noise level, where
+    // the noise in g made the QP steps long (SlsqpOptions::self_scaling).
+    solver_options.self_scaling = false;
   }
   Slsqp solver(problem.num_variables,
                problem.num_equalities,

@@ -21,6 +21,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = 2.22e-16;
 constexpr double kMaxDiagonalRatio = 1e14;  // slsqp.md §12.5
+// Powell's damping threshold (slsqp.md §8): the updated B keeps at least this fraction of
+// its curvature s'Bs along the step; also the smallest factor of the sizing (self_scaling).
+constexpr double kPowellThreshold = 0.2;
 
 }  // namespace
 
@@ -736,11 +739,23 @@ Request Slsqp::after_gradients() {
   lq_.noalias() = ldl_.triangularView<Eigen::StrictlyLower>() * q;
   q += lq_;
   double a = s_.dot(y);
-  const double b = s_.dot(q);
-  if (a < 0.2 * b) {
-    const double theta = 0.8 * b / (b - a);
+  double b = s_.dot(q);
+  // Sizing (Oren and Luenberger 1974; Al-Baali 1998): B overestimates the curvature along
+  // s (0 < s'y < s'Bs), so it is taken to overestimate it in the directions the updates have
+  // not reached as well; B <- tau B with tau = s'y / s'Bs, but not below Powell's threshold,
+  // the fraction of s'Bs the damped update below keeps along s anyway. Without it B
+  // only loses curvature along each step: on the hanging chain (tests/data/S11) s'y / s'Bs
+  // stayed at 0.3-0.8 for 300 iterations.
+  if (options_.self_scaling && !hessian_is_identity_ && a > 0.0 && a < b && std::isfinite(b)) {
+    const double tau = std::max(a / b, kPowellThreshold);
+    ldl_.diagonal() *= tau;
+    q *= tau;
+    b *= tau;
+  }
+  if (a < kPowellThreshold * b) {
+    const double theta = 0.8 * b / (b - a);  // 0.8 = 1 - kPowellThreshold
     y = theta * y + (1.0 - theta) * q;
-    a = 0.2 * b;
+    a = kPowellThreshold * b;
   }
   if (!(a != 0.0 && b != 0.0 && std::isfinite(a) && std::isfinite(b))) {
     if (!reset_hessian()) return no_descent();

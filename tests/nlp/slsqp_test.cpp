@@ -648,3 +648,66 @@ TEST(SlsqpOptions, AtLeastOneSecondOrderCorrection) {
               testing::ElementsAre(HasSubstr("max_second_order_corrections")));
   EXPECT_TRUE(SlsqpOptions{.max_second_order_corrections = 1}.validation_errors().empty());
 }
+
+// --- BFGS sizing (SlsqpOptions::self_scaling) ----------------------------------------------
+
+// f = 1/2 sum h_i (x_i - 1)^2 subject to sum x = n / 2: B = I overestimates every curvature
+// h_i (in [lo, hi]), and with different h_i the updates reach one direction per step.
+NlpProblem diagonal_quadratic(int n, double lo, double hi) {
+  V h(n);
+  for (int i = 0; i < n; ++i) h(i) = lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1));
+  NlpProblem problem{n, 1, 0, {}, {}, {}, {}};
+  problem.functions = [h, n](const V& x, double& f, V& c) {
+    f = 0.5 * (h.array() * (x.array() - 1.0).square()).sum();
+    c.resize(1);
+    c(0) = x.sum() - 0.5 * n;
+    return true;
+  };
+  problem.gradients = [h, n](const V& x, V& g, M& a) {
+    g = h.array() * (x.array() - 1.0);
+    a.setOnes(1, n);
+    return true;
+  };
+  return problem;
+}
+
+TEST(SlsqpHessian, SizingShrinksAnOverestimatedHessian) {
+  const int n = 12;
+  const double lo = 1e-3, hi = 1e-1;
+  const auto problem = diagonal_quadratic(n, lo, hi);
+  const V x0 = V::LinSpaced(n, -2.0, 3.0);
+  SlsqpOptions kraft;
+  kraft.self_scaling = false;
+  kraft.max_iterations = 200;
+  kraft.accuracy = 1e-12;
+  SlsqpOptions sized = kraft;
+  sized.self_scaling = true;
+  const auto off = minimize(problem, x0, kraft);
+  const auto on = minimize(problem, x0, sized);
+  ASSERT_EQ(off.status, SlsqpStatus::kConverged) << off.message;
+  ASSERT_EQ(on.status, SlsqpStatus::kConverged) << on.message;
+  // The solution: x_i = 1 + lambda / h_i with sum x = n / 2.
+  V inverse_h(n);
+  for (int i = 0; i < n; ++i)
+    inverse_h(i) = 1.0 / (lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  const V x_star = V::Ones(n) + (-0.5 * n / inverse_h.sum()) * inverse_h;
+  EXPECT_LT((on.x - x_star).lpNorm<Eigen::Infinity>(), 1e-5);
+  EXPECT_LT((off.x - x_star).lpNorm<Eigen::Infinity>(), 1e-5);
+  EXPECT_LT(on.iterations, off.iterations) << on.iterations << " vs " << off.iterations;
+}
+
+TEST(SlsqpHessian, SizingNeverEnlargesB) {
+  // Every curvature h_i in [2, 8] exceeds that of B = I, and BFGS updates on a quadratic keep
+  // B <= the Hessian: y's >= s'Bs along every step, where the sizing leaves B alone (up to
+  // rounding when B has become exact along a step), so both runs take the same path.
+  const int n = 6;
+  const auto problem = diagonal_quadratic(n, 2.0, 8.0);
+  const V x0 = V::LinSpaced(n, -2.0, 3.0);
+  SlsqpOptions kraft;
+  kraft.self_scaling = false;
+  const auto off = minimize(problem, x0, kraft);
+  const auto on = minimize(problem, x0, SlsqpOptions{});
+  ASSERT_EQ(on.status, SlsqpStatus::kConverged) << on.message;
+  EXPECT_EQ(on.iterations, off.iterations);
+  EXPECT_LT((on.x - off.x).lpNorm<Eigen::Infinity>(), 1e-12);
+}

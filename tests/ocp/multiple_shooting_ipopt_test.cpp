@@ -36,7 +36,12 @@ TEST(MultipleShootingIpopt, BrachistochroneReachesTheSingleShootingOptimum) {
       SCOPED_TRACE(::testing::Message()
                    << "constrained " << constrained << ", segments " << segments);
       const auto problem = tomp::examples::make_brachistochrone({.constrained = constrained});
-      const Solution single = tomp::ocp::solve(problem, tomp::examples::brachistochrone_options());
+      // The optimum compared with: single shooting solved well below the 1e-6 compared here
+      // (at the common 1e-6 each solver ends within its own tolerance, possibly on either
+      // side of the optimum: SLSQP 5e-7 below, IPOPT 6e-7 above for the constrained case).
+      SolveOptions reference_options = tomp::examples::brachistochrone_options();
+      reference_options.tolerance = 1e-10;
+      const Solution single = tomp::ocp::solve(problem, reference_options);
       int callbacks = 0;
       SolveOptions options = multiple_ipopt(tomp::examples::brachistochrone_options(), segments);
       options.callback = [&](const tomp::ocp::IterationProgress& progress) {

@@ -3,8 +3,9 @@
 // objective and the iteration count of a few solves are compared hex-exact with
 // tests/ocp/data/single_shooting_reference.txt, which the build before the refactor wrote
 // (TOMP_RECORD_SINGLE_SHOOTING=<file> rewrites it; only for a deliberate change of results:
-// it was rewritten once since, for the trust box on free times and SLSQP's second-order
-// correction, which change the iterates by design).
+// it was rewritten since for the trust box on free times and SLSQP's second-order
+// correction, and for SLSQP's sizing of B (SlsqpOptions::self_scaling), which change the
+// iterates by design).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

@@ -65,6 +65,17 @@ struct SlsqpOptions {
   /// optimal-control driver switches it on, where the identity's scale is arbitrary (knot
   /// values beside times) and it brings all 54 starts of Table I to the optimum.
   bool scale_initial_hessian = false;
+  /// Size B before every BFGS update but the first after a reset (Oren and Luenberger's
+  /// self-scaling; Al-Baali 1998): when the step shows less curvature than B predicts,
+  /// 0 < y's < s'Bs, B is multiplied by tau = max(y's / s'Bs, 0.2) (0.2: Powell's damping
+  /// threshold, the least fraction of s'Bs the damped update keeps along s). Without it B
+  /// loses curvature only along each step and stays too large in the other directions:
+  /// the optimal-control steps were then too short (S11 hanging chain 305 iterations with
+  /// y's / s'Bs at 0.3-0.8 throughout; 60 with it). B never grows by it, and s'y <= 0 leaves
+  /// B to the damping alone. false gives Kraft's update. minimize() switches it off with
+  /// finite differences: their error in y made B shrink to the noise level near the
+  /// degenerate minimum of HS46, and the noise in g then made the QP steps long.
+  bool self_scaling = true;
   /// Second-order correction (Fletcher 1982; Nocedal and Wright, Section 18.3). On by
   /// default. When the full QP step s fails the Armijo test and the penalty term grew there
   /// (the constraints curve away from their linearization: the Maratos effect, and the crawl
