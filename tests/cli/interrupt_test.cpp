@@ -31,8 +31,8 @@ class CliInterrupt : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (scratch_ / name).string(); }
 
-  /// The constrained Manutec r3 example on 41 instead of 11 knots per torque: a few hundred
-  /// iterations and seconds, long enough to be interrupted while it runs.
+  /// The constrained Manutec r3 example on 41 instead of 11 knots per torque: ~50 iterations
+  /// (196 before SLSQP's sizing of B) and ~2 s, long enough to be interrupted while it runs.
   std::string slow_problem() const {
     auto text = read_file(fs::path(TOMP_SOURCE_DIR) / "examples/manutec-r3-constrained.toml");
     for (std::size_t at = text.find("knots = 11"); at != std::string::npos;
@@ -95,7 +95,8 @@ TEST_F(CliInterrupt, SigintWritesTheLastIterateAsInterruptedAndExits130) {
   ASSERT_EQ(full.status, 0) << full.out << full.err;
   const auto converged = Json::parse(read_file(full_json));
   const int full_iterations = converged.at("iterations").get<int>();
-  ASSERT_GT(full_iterations, 60) << "the problem must run long enough to be interrupted";
+  // Twice the 20 log lines the interruption below waits for (~36 ms an iteration).
+  ASSERT_GT(full_iterations, 40) << "the problem must run long enough to be interrupted";
 
   const auto json = path("interrupted.json");
   const int status = solve_and_signal(file, json, 20, "INT");
