@@ -18,7 +18,8 @@ namespace {
 
 /// The iteration log shared by both kinds of problem, so a user sees one format. A
 /// multistart's log has a first column naming the start of each line (its starts may run
-/// on several threads at once).
+/// on several threads at once). An iteration whose step came from the elastic QP (the
+/// linearized constraints were inconsistent) ends with "elastic", as the library's own log.
 class IterationLog {
  public:
   explicit IterationLog(std::ostream* out, bool multistart = false)
@@ -30,6 +31,7 @@ class IterationLog {
             double step,
             double kkt,
             double t,
+            bool elastic,
             int start = 0) {
     if (out_ == nullptr) {
       return;
@@ -46,13 +48,14 @@ class IterationLog {
       header_written_ = true;
     }
     *out_ << (multistart_ ? fmt::format("{:>5} ", start) : std::string())
-          << fmt::format("{:>5} {:>18.11g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}\n",
+          << fmt::format("{:>5} {:>18.11g} {:>11.3e} {:>9.3g} {:>11.3e} {:>9.3f}{}\n",
                          iteration,
                          objective,
                          violation,
                          step,
                          kkt,
-                         t);
+                         t,
+                         elastic ? " elastic" : "");
     out_->flush();
   }
 
@@ -68,8 +71,14 @@ RunResult run_ocp(const loader::OcpFile& file, std::ostream* log, const IterateS
   options.log = nullptr;
   auto user_callback = options.callback;
   options.callback = [&](const ocp::IterationProgress& p) {
-    logger.line(
-        p.iteration, p.objective, p.violation, p.step_length, p.kkt, p.elapsed_seconds, p.start);
+    logger.line(p.iteration,
+                p.objective,
+                p.violation,
+                p.step_length,
+                p.kkt,
+                p.elapsed_seconds,
+                p.elastic,
+                p.start);
     if (sink && p.x.size() > 0) {
       sink(p.iteration, p.objective, p.x);
     }
@@ -101,7 +110,8 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log, const IterateS
                 r.constraint_violation,
                 r.step_length,
                 r.kkt_measure,
-                elapsed.count());
+                elapsed.count(),
+                r.inconsistent_linearization);
     if (sink && r.x != nullptr) {
       sink(r.iteration, sign * r.objective, *r.x);
     }
@@ -134,7 +144,10 @@ std::string nlp_report(const loader::NlpFile& file, const nlp::SolverSummary& s,
                        file.variable_names[i] + ":",
                        s.x[static_cast<Eigen::Index>(i)]);
   }
-  out += fmt::format("iterations:               {}\n", s.iterations);
+  out += fmt::format("iterations:               {}{}\n",
+                     s.iterations,
+                     s.elastic_iterations > 0 ? fmt::format(" ({} elastic)", s.elastic_iterations)
+                                              : std::string());
   out += fmt::format("function evaluations:     {}\n",
                      s.function_evaluations + s.finite_difference_evaluations);
   out += fmt::format("gradient evaluations:     {}\n", s.gradient_evaluations);

@@ -166,7 +166,10 @@ std::string Solution::full_report() const {
                        c.values.size(),
                        control::to_string(c.order));
   }
-  out += fmt::format("iterations:               {}\n", iterations);
+  out += fmt::format(
+      "iterations:               {}{}\n",
+      iterations,
+      elastic_iterations > 0 ? fmt::format(" ({} elastic)", elastic_iterations) : std::string());
   out += fmt::format("function evaluations:     {}\n", function_evaluations);
   out += fmt::format("gradient evaluations:     {} ({})\n", gradient_evaluations, gradient_method);
   out += fmt::format("rhs evaluations:          {}\n", rhs_evaluations);

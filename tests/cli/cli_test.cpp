@@ -93,6 +93,20 @@ TEST_F(Cli, IterationLogOnStderrSummaryOnStdout) {
   }
 }
 
+// R2a's guess makes the first linearization inconsistent (the robustness README): that
+// iteration's log line says "elastic", and the summary counts it.
+TEST_F(Cli, IterationLogMarksElasticSteps) {
+  const auto run = tomp({"solve", "tests/data/robustness/R2a-differential-drive-parking.toml"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  int elastic_lines = 0;
+  std::istringstream lines(run.err);
+  for (std::string line; std::getline(lines, line);) {
+    elastic_lines += line.ends_with(" elastic") ? 1 : 0;
+  }
+  EXPECT_GE(elastic_lines, 1) << run.err;
+  EXPECT_NE(run.out.find(fmt::format("({} elastic)", elastic_lines)), std::string::npos) << run.out;
+}
+
 TEST_F(Cli, OcpJsonHasEveryFieldOfTheContract) {
   const auto json = path("r.json");
   const auto run =
