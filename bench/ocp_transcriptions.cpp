@@ -9,7 +9,9 @@
 // exceeds --budget seconds is run once and not tried on larger grids.
 // Usage: ocp_transcriptions [--smoke] [--files] [--repetitions R] [--threads T]
 //                           [--budget S] [--ipopt-history H] [--ipopt-integer NAME=V]...
-//                           [--segments N (the sweep only, at N)] [--only CONFIG] [directory]
+//                           [--ipopt-hessian exact|limited_memory]
+//                           [--segments N (the sweep only, at N)] [--only CONFIG]
+//                           [--problem NAME (that entry only, no sweep)] [directory]
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -144,10 +146,12 @@ int main(int argc, char** argv) {
   int threads = 1;
   double budget = 30.0;
   std::string only;
+  std::string problem_name;
   std::vector<int> sweep = {50, 100, 200, 400};
   bool sweep_only = false;
   int ipopt_history = tomp::nlp::IpoptOptions{}.limited_memory_history;
   std::vector<std::pair<std::string, int>> ipopt_integers;
+  auto ipopt_hessian = tomp::nlp::IpoptOptions{}.hessian;
   fs::path directory = fs::path(TOMP_SOURCE_DIR) / "tests" / "data";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--smoke") == 0) {
@@ -160,6 +164,8 @@ int main(int argc, char** argv) {
       threads = std::max(1, std::atoi(argv[++i]));
     } else if (std::strcmp(argv[i], "--ipopt-history") == 0 && i + 1 < argc) {
       ipopt_history = std::max(1, std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--ipopt-hessian") == 0 && i + 1 < argc) {
+      ipopt_hessian = tomp::nlp::parse_ipopt_hessian(argv[++i]);
     } else if (std::strcmp(argv[i], "--ipopt-integer") == 0 && i + 1 < argc) {
       // NAME=VALUE, an integer option of IPOPT (e.g. mumps_mem_percent=100)
       const std::string text = argv[++i];
@@ -168,6 +174,8 @@ int main(int argc, char** argv) {
       ipopt_integers.emplace_back(text.substr(0, equals), std::atoi(text.c_str() + equals + 1));
     } else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
       only = argv[++i];  // one configuration, e.g. multiple/ipopt
+    } else if (std::strcmp(argv[i], "--problem") == 0 && i + 1 < argc) {
+      problem_name = argv[++i];  // one entry by name, e.g. brachistochrone-constrained-21
     } else if (std::strcmp(argv[i], "--segments") == 0 && i + 1 < argc) {
       sweep = {std::max(1, std::atoi(argv[++i]))};  // only the sweep, at these segments
       sweep_only = true;
@@ -215,16 +223,20 @@ int main(int argc, char** argv) {
     entry.options.threads = threads;
     entry.options.ipopt.limited_memory_history = ipopt_history;
     entry.options.ipopt.integer_options = ipopt_integers;
+    entry.options.ipopt.hessian = ipopt_hessian;
   }
 
-  fmt::print("repetitions {}, threads {}, budget {} s, IPOPT limited-memory history {}\n",
-             repetitions,
-             threads,
-             budget,
-             ipopt_history);
+  fmt::print(
+      "repetitions {}, threads {}, budget {} s, IPOPT Hessian {}, limited-memory history {}\n",
+      repetitions,
+      threads,
+      budget,
+      tomp::nlp::to_string(ipopt_hessian),
+      ipopt_history);
   print_header();
   if (sweep_only) entries.clear();
   for (const auto& entry : entries) {
+    if (!problem_name.empty() && entry.name != problem_name) continue;
     std::map<std::string, double> seconds;
     for (const auto method : kMethods) {
       for (const auto solver : solvers) {
@@ -241,6 +253,7 @@ int main(int argc, char** argv) {
     fmt::print("{:<34} time / single-slsqp:{}\n", entry.name, ratios);
   }
 
+  if (!problem_name.empty()) return 0;
   // Time against segments: the quadrotor with N control intervals (N segments).
   fmt::print("\nquadrotor: time against segments\n");
   print_header();
@@ -251,6 +264,7 @@ int main(int argc, char** argv) {
     entry.options.threads = threads;
     entry.options.ipopt.limited_memory_history = ipopt_history;
     entry.options.ipopt.integer_options = ipopt_integers;
+    entry.options.ipopt.hessian = ipopt_hessian;
     for (const auto method : kMethods) {
       for (const auto solver : solvers) {
         const std::string config = label(method, solver);

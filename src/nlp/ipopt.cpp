@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The IPOPT backend: a TNLP adapter over NlpProblem (sparse Jacobian from the problem's
-// pattern, limited-memory Hessian), IPOPT's return codes mapped to SolverStatus, its
-// intermediate callback turned into tomp's IterationRecord and stop action, IPOPT's own
-// output silenced. Compiled without IPOPT (TOMP_HAVE_IPOPT = 0), only the status map remains
-// and make_ipopt_solver returns null.
+// pattern; the problem's exact Hessian of the Lagrangian or IPOPT's limited-memory one), IPOPT's
+// return codes mapped to SolverStatus, its intermediate callback turned into tomp's IterationRecord
+// and stop action, IPOPT's own output silenced. Compiled without IPOPT (TOMP_HAVE_IPOPT = 0), only
+// the status map remains and make_ipopt_solver returns null.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -26,6 +26,22 @@
 #include <IpTNLP.hpp>
 #include <IpTNLPAdapter.hpp>
 #endif
+
+namespace tomp::nlp {
+
+std::string_view to_string(IpoptHessian hessian) noexcept {
+  return hessian == IpoptHessian::kExact ? "exact" : "limited_memory";
+}
+
+IpoptHessian parse_ipopt_hessian(std::string_view name) {
+  for (const auto hessian : {IpoptHessian::kExact, IpoptHessian::kLimitedMemory}) {
+    if (name == to_string(hessian)) return hessian;
+  }
+  throw InvalidArgument(
+      fmt::format(R"(unknown IPOPT Hessian "{}" (expected "exact" or "limited_memory"))", name));
+}
+
+}  // namespace tomp::nlp
 
 namespace tomp::nlp::detail {
 
@@ -129,7 +145,9 @@ class Adapter final : public Ipopt::TNLP {
         options_(options.common),
         n_(problem.num_variables),
         meq_(problem.num_equalities),
-        m_(problem.num_equalities + problem.num_inequalities) {
+        m_(problem.num_equalities + problem.num_inequalities),
+        exact_hessian_(options.ipopt.hessian == IpoptHessian::kExact &&
+                       !structure.hessian.empty()) {
     lower_ = problem.lower.size() == 0 ? Eigen::VectorXd::Constant(n_, -kInf) : problem.lower;
     upper_ = problem.upper.size() == 0 ? Eigen::VectorXd::Constant(n_, kInf) : problem.upper;
     x0_ = x0.cwiseMax(lower_).cwiseMin(upper_);
@@ -158,7 +176,7 @@ class Adapter final : public Ipopt::TNLP {
     n = n_;
     m = m_;
     nnz_jac_g = static_cast<Index>(rows_.size());
-    nnz_h_lag = 0;  // limited-memory Hessian
+    nnz_h_lag = exact_hessian_ ? static_cast<Index>(structure_.hessian.rows.size()) : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -222,6 +240,37 @@ class Adapter final : public Ipopt::TNLP {
     return guarded([&] {
       if (!gradients_at(x, n)) return false;
       std::copy_n(values_.data(), nele_jac, values);
+      return true;
+    });
+  }
+
+  bool eval_h(Index n,
+              const Number* x,
+              bool,
+              Number obj_factor,
+              Index m,
+              const Number* lambda,
+              bool,
+              Index nele_hess,
+              Index* iRow,
+              Index* jCol,
+              Number* values) override {
+    if (!exact_hessian_) return false;  // not called with the limited-memory Hessian
+    const auto& hessian = structure_.hessian;
+    if (values == nullptr) {
+      std::copy_n(hessian.rows.data(), nele_hess, iRow);
+      std::copy_n(hessian.cols.data(), nele_hess, jCol);
+      return true;
+    }
+    return guarded([&] {
+      // IPOPT's Lagrangian obj_factor f + lambda' g with g = c: the hook's sigma and weights.
+      hessian_point_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+      weights_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+      hessian_values_.setConstant(nele_hess, kNaN);
+      ++hessian_evaluations_;
+      if (!hessian.values(hessian_point_, obj_factor, weights_, hessian_values_)) return false;
+      if (!hessian_values_.allFinite()) return false;
+      std::copy_n(hessian_values_.data(), nele_hess, values);
       return true;
     });
   }
@@ -312,6 +361,8 @@ class Adapter final : public Ipopt::TNLP {
   int function_evaluations() const noexcept { return function_evaluations_; }
   int gradient_evaluations() const noexcept { return gradient_evaluations_; }
   int fd_evaluations() const noexcept { return fd_evaluations_; }
+  int hessian_evaluations() const noexcept { return hessian_evaluations_; }
+  bool exact_hessian() const noexcept { return exact_hessian_; }
   std::exception_ptr error() const noexcept { return error_; }
 
  private:
@@ -383,6 +434,7 @@ class Adapter final : public Ipopt::TNLP {
   const JacobianStructure& structure_;
   const SlsqpOptions& options_;
   Index n_, meq_, m_;
+  bool exact_hessian_;  // IPOPT gets the problem's Hessian (else its limited-memory one)
   Eigen::VectorXd lower_, upper_, x0_;
   bool start_point_clipped_ = false;
   std::vector<int> rows_, cols_;
@@ -396,7 +448,9 @@ class Adapter final : public Ipopt::TNLP {
   bool jacobian_stale_ = false;  // jacobian_ not formed: only values_ (sparse gradients)
   bool g_ok_ = false;
   Eigen::VectorXd current_;
+  Eigen::VectorXd hessian_point_, weights_, hessian_values_;
 
+  int hessian_evaluations_ = 0;
   int function_evaluations_ = 0, gradient_evaluations_ = 0, fd_evaluations_ = 0;
   int restoration_iterations_ = 0;
   std::vector<IterationRecord> records_;
@@ -434,11 +488,12 @@ class IpoptSolver final : public Solver {
                       problem.num_equalities,
                       problem.num_inequalities));
     check_bounds(problem);
+    check_hessian(problem, structure.hessian);
     const auto start = Clock::now();
     // No console journal unless IPOPT's output is wanted: not even its banner is printed.
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
         new Ipopt::IpoptApplication(options_.ipopt.print_level > 0);
-    configure(*app);
+    configure(*app, options_.ipopt.hessian == IpoptHessian::kExact && !structure.hessian.empty());
     // An empty file name: IPOPT must not read a stray ./ipopt.opt.
     if (const auto status = app->Initialize(std::string()); status != Ipopt::Solve_Succeeded)
       throw InvalidArgument(
@@ -509,7 +564,24 @@ class IpoptSolver final : public Solver {
     }
   }
 
-  void configure(Ipopt::IpoptApplication& app) const {
+  static void check_hessian(const NlpProblem& problem, const LagrangianHessian& hessian) {
+    if (hessian.empty()) return;
+    if (hessian.rows.size() != hessian.cols.size())
+      throw InvalidArgument(
+          fmt::format("hessian: {} rows but {} cols", hessian.rows.size(), hessian.cols.size()));
+    for (std::size_t k = 0; k < hessian.rows.size(); ++k) {
+      const int i = hessian.rows[k], j = hessian.cols[k];
+      if (j < 0 || i < j || i >= problem.num_variables)
+        throw InvalidArgument(fmt::format(
+            "hessian entry {}: ({}, {}), expected 0 <= col <= row < n = {} (lower triangle)",
+            k,
+            i,
+            j,
+            problem.num_variables));
+    }
+  }
+
+  void configure(Ipopt::IpoptApplication& app, bool exact_hessian) const {
     auto& list = *app.Options();
     auto set_string = [&](const std::string& name, const std::string& value) {
       if (!list.SetStringValue(name, value))
@@ -525,7 +597,7 @@ class IpoptSolver final : public Solver {
     };
     const SlsqpOptions& common = options_.common;
     set_integer("print_level", options_.ipopt.print_level);
-    set_string("hessian_approximation", "limited-memory");
+    set_string("hessian_approximation", exact_hessian ? "exact" : "limited-memory");
     set_integer("limited_memory_max_history", options_.ipopt.limited_memory_history);
     set_integer("mumps_mem_percent", options_.ipopt.mumps_mem_percent);
     set_string("linear_solver", options_.ipopt.linear_solver);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "parallel.hpp"
+#include "tomp/assert.hpp"
 
 namespace tomp::ocp::detail {
 
@@ -116,7 +117,87 @@ bool Evaluator::sparse_gradients(const Eigen::VectorXd& x,
   }
   ++num_gradients_;
   values.resize(static_cast<Eigen::Index>(pattern.rows.size()));
-  return ensure_nominal(x) && exact_gradients(g, nullptr, &pattern, &values);
+  sparse_pattern_ = nullptr;
+  if (!ensure_nominal(x) || !exact_gradients(g, nullptr, &pattern, &values)) return false;
+  sparse_x_ = x;
+  sparse_g_ = g;
+  sparse_values_ = values;
+  sparse_pattern_ = &pattern;
+  return true;
+}
+
+bool Evaluator::lagrangian_gradient(double sigma,
+                                    const Eigen::VectorXd& weights,
+                                    const JacobianColumns& jacobian,
+                                    Eigen::VectorXd& gradient) {
+  const bool cached = sparse_pattern_ == &jacobian && sparse_x_ == nominal_x_;
+  if (!cached) {
+    work_values_.resize(static_cast<Eigen::Index>(jacobian.rows.size()));
+    if (!exact_gradients(work_g_, nullptr, &jacobian, &work_values_)) return false;
+  }
+  const Eigen::VectorXd& g = cached ? sparse_g_ : work_g_;
+  const Eigen::VectorXd& values = cached ? sparse_values_ : work_values_;
+  gradient = sigma * g;
+  for (int j = 0; j + 1 < static_cast<int>(jacobian.starts.size()); ++j) {
+    for (int k = jacobian.starts[static_cast<std::size_t>(j)];
+         k < jacobian.starts[static_cast<std::size_t>(j) + 1];
+         ++k) {
+      gradient[j] += values[k] * weights[jacobian.rows[static_cast<std::size_t>(k)]];
+    }
+  }
+  return true;
+}
+
+bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
+                                   double sigma,
+                                   const Eigen::VectorXd& weights,
+                                   const JacobianColumns& jacobian,
+                                   const HessianColoring& coloring,
+                                   Eigen::VectorXd& values) {
+  TOMP_ASSERT(method_ == GradientMethod::kExact);
+  const auto& tr = *transcription_;
+  if (!ensure_nominal(x) || !lagrangian_gradient(sigma, weights, jacobian, base_gradient_)) {
+    return false;
+  }
+  const std::vector<double> steps = steps_;  // x's steps, replayed by every perturbed run
+  const int n = tr.num_variables();
+  // Forward steps of about sqrt(eps) relative (the differences' error is O(step) times the
+  // third derivatives, their rounding O(eps / step)), away from an upper bound.
+  Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    const double h = std::sqrt(kEpsilon) * std::max(1.0, std::abs(x[j]));
+    step[j] = x[j] + h <= tr.upper()[j] ? h : -h;
+  }
+  // The entries each group's difference gives.
+  std::vector<std::vector<int>> entries(coloring.groups.size());
+  for (std::size_t k = 0; k < coloring.entry_group.size(); ++k) {
+    entries[static_cast<std::size_t>(coloring.entry_group[k])].push_back(static_cast<int>(k));
+  }
+  values.resize(static_cast<Eigen::Index>(coloring.rows.size()));
+  bool ok = true;
+  for (std::size_t group = 0; group < coloring.groups.size() && ok; ++group) {
+    Eigen::VectorXd perturbed = x;
+    for (const int j : coloring.groups[group]) perturbed[j] += step[j];
+    const auto status = nominal_.run(tr.to_physical(perturbed), &steps);
+    if (!status.ok) {
+      message_ = "Hessian: " + status.message;
+      ok = false;
+      break;
+    }
+    // The perturbed run is the nominal one of its gradient (Simulator::run_from).
+    nominal_x_ = perturbed;
+    ok = lagrangian_gradient(sigma, weights, jacobian, perturbed_gradient_);
+    for (const int k : entries[group]) {
+      const auto e = static_cast<std::size_t>(k);
+      values[k] = (perturbed_gradient_[coloring.entry_component[e]] -
+                   base_gradient_[coloring.entry_component[e]]) /
+                  step[coloring.entry_step[e]];
+    }
+  }
+  // The nominal simulator no longer holds x's run: the next evaluation repeats it.
+  nominal_valid_ = false;
+  sparse_pattern_ = nullptr;
+  return ok;
 }
 
 bool Evaluator::central_gradients(const Eigen::VectorXd& x,

@@ -40,6 +40,18 @@ class Evaluator {
                         const JacobianColumns& pattern,
                         Eigen::VectorXd& g,
                         Eigen::VectorXd& values);
+  /// The Hessian of the Lagrangian sigma f + weights' c at x (scaled variables) at the entries
+  /// of `coloring` (Transcription::hessian_coloring), for IPOPT: forward differences of the
+  /// exact Lagrangian gradient (its Jacobian part at the entries of `jacobian`, which must
+  /// hold every nonzero), one gradient per group of the coloring. The perturbed
+  /// simulations replay x's steps, so the differences are those of the gradient of the
+  /// same discrete trajectory (no noise from step-size changes). Exact gradients only.
+  bool lagrangian_hessian(const Eigen::VectorXd& x,
+                          double sigma,
+                          const Eigen::VectorXd& weights,
+                          const JacobianColumns& jacobian,
+                          const HessianColoring& coloring,
+                          Eigen::VectorXd& values);
   /// Gradients by central differences of complete replayed simulations, whatever the
   /// method: the independent reference of the derivative check.
   bool central_gradients(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& jacobian);
@@ -67,6 +79,12 @@ class Evaluator {
                             bool complete_runs,
                             Eigen::VectorXd& g,
                             Eigen::MatrixXd& jacobian);
+  // sigma g + J' weights from the exact gradients at the nominal point, the Jacobian at the
+  // entries of `jacobian`; reuses the last sparse_gradients when it was at that point.
+  bool lagrangian_gradient(double sigma,
+                           const Eigen::VectorXd& weights,
+                           const JacobianColumns& jacobian,
+                           Eigen::VectorXd& gradient);
   // The parts of the trajectory that the variables in `variables` move.
   RunPlan plan_for(std::span<const int> variables) const;
 
@@ -83,6 +101,10 @@ class Evaluator {
   Eigen::VectorXd c_;
   std::string message_;
   Eigen::MatrixXd dense_work_;  // the differences' columns on the sparse path
+  // The last exact sparse gradient (its point and pattern), for the Hessian at that point.
+  Eigen::VectorXd sparse_x_, sparse_g_, sparse_values_;
+  const JacobianColumns* sparse_pattern_ = nullptr;
+  Eigen::VectorXd work_g_, work_values_, base_gradient_, perturbed_gradient_;
   long num_functions_ = 0;
   long num_gradients_ = 0;
 };

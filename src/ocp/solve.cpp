@@ -284,6 +284,34 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
       return false;
     };
   }
+  // IPOPT's exact Hessian of the Lagrangian, from differences of the exact gradients with
+  // the structure's coloring (Evaluator::lagrangian_hessian); with the derivative scaling,
+  // that of the scaled NLP (objective * f, rows_i * c_i).
+  const bool exact_hessian = options.nlp_solver == nlp::NlpSolver::kIpopt &&
+                             options.ipopt.hessian == nlp::IpoptHessian::kExact &&
+                             method == GradientMethod::kExact;
+  const detail::JacobianColumns hessian_columns =
+      exact_hessian && columns.rows.empty() ? tr.jacobian_columns() : detail::JacobianColumns{};
+  const detail::HessianColoring coloring =
+      exact_hessian ? tr.hessian_coloring() : detail::HessianColoring{};
+  if (exact_hessian) {
+    structure.hessian.rows = coloring.rows;
+    structure.hessian.cols = coloring.cols;
+    const detail::JacobianColumns& gradient_columns =
+        columns.rows.empty() ? hessian_columns : columns;
+    structure.hessian.values = [&](const Eigen::VectorXd& x,
+                                   double sigma,
+                                   const Eigen::VectorXd& weights,
+                                   Eigen::VectorXd& values) {
+      const Eigen::VectorXd scaled_weights = weights.cwiseProduct(scaling.rows());
+      if (evaluator.lagrangian_hessian(
+              x, sigma * scaling.objective(), scaled_weights, gradient_columns, coloring, values)) {
+        return true;
+      }
+      failure = evaluator.message();
+      return false;
+    };
+  }
   const auto summary =
       nlp::make_solver(
           {.solver = options.nlp_solver, .common = nlp_options, .ipopt = options.ipopt})

@@ -379,6 +379,139 @@ JacobianColumns Transcription::jacobian_columns() const {
   return columns;
 }
 
+std::vector<std::vector<int>> Transcription::hessian_blocks() const {
+  const int n = num_variables();
+  const int last = num_nodes() - 1;
+  // The variables acting on segments [first, last_segment].
+  auto acting_on = [&](int first, int last_segment) {
+    std::vector<int> block;
+    for (int j = 0; j < n; ++j) {
+      const SegmentRange& acts = influence(j);
+      if (acts.first <= last_segment && first <= acts.last) block.push_back(j);
+    }
+    return block;
+  };
+  std::vector<std::vector<int>> segment_blocks;
+  for (int q = 0; q <= last; ++q) segment_blocks.push_back(acting_on(q, q));
+  std::vector<int> endpoint_block;
+  if (!problem_->events().empty()) {
+    endpoint_block = acting_on(0, last);
+  } else {
+    endpoint_block = segment_blocks.front();
+    endpoint_block.insert(
+        endpoint_block.end(), segment_blocks.back().begin(), segment_blocks.back().end());
+    std::sort(endpoint_block.begin(), endpoint_block.end());
+    endpoint_block.erase(std::unique(endpoint_block.begin(), endpoint_block.end()),
+                         endpoint_block.end());
+  }
+  std::vector<std::vector<int>> blocks;
+  bool segments_added = false;  // the per-segment blocks, once for every integral
+  auto add_segments = [&] {
+    if (segments_added) return;
+    blocks.insert(blocks.end(), segment_blocks.begin(), segment_blocks.end());
+    segments_added = true;
+  };
+  bool endpoint_added = false;
+  auto add_endpoint = [&] {
+    if (endpoint_added) return;
+    blocks.push_back(endpoint_block);
+    endpoint_added = true;
+  };
+  if (problem_->mayer_cost()) add_endpoint();
+  if (lagrange_state() >= 0) add_segments();
+  const auto structure = jacobian_structure();
+  for (int r = 0; r < static_cast<int>(structure.size()); ++r) {
+    const auto& raw = raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])];
+    switch (raw.kind) {
+      case RawKind::kIntegral:
+        add_segments();
+        break;
+      case RawKind::kBoundary:
+        add_endpoint();
+        break;
+      case RawKind::kContinuity: {
+        auto block = structure[static_cast<std::size_t>(r)];
+        std::erase(block, node_variable(raw.sample, raw.source));
+        blocks.push_back(std::move(block));
+      } break;
+      default:
+        blocks.push_back(structure[static_cast<std::size_t>(r)]);
+        break;
+    }
+  }
+  // Rows of one segment share their block: keep each block once.
+  std::sort(blocks.begin(), blocks.end());
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  return blocks;
+}
+
+HessianColoring Transcription::hessian_coloring() const {
+  const int n = num_variables();
+  // The symmetric structure, column by column (sorted, without duplicates).
+  std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(n));
+  for (const auto& block : hessian_blocks()) {
+    for (const int j : block) {
+      auto& column = adjacent[static_cast<std::size_t>(j)];
+      column.insert(column.end(), block.begin(), block.end());
+    }
+  }
+  for (auto& column : adjacent) {
+    std::sort(column.begin(), column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+  }
+  std::vector<char> hub(static_cast<std::size_t>(n), 0);
+  for (int j = 0; j < n; ++j) {
+    hub[static_cast<std::size_t>(j)] =
+        2 * adjacent[static_cast<std::size_t>(j)].size() >= static_cast<std::size_t>(n);
+  }
+  HessianColoring coloring;
+  std::vector<int> group_of(static_cast<std::size_t>(n), -1);
+  for (int j = 0; j < n; ++j) {
+    if (!hub[static_cast<std::size_t>(j)]) continue;
+    group_of[static_cast<std::size_t>(j)] = static_cast<int>(coloring.groups.size());
+    coloring.groups.push_back({j});
+  }
+  // Greedy distance-2 coloring of the other columns over the non-hub rows: a column takes
+  // the first group none of whose members shares such a row with it.
+  const int hub_groups = static_cast<int>(coloring.groups.size());
+  std::vector<int> forbidden_by(static_cast<std::size_t>(n) + 1, -1);
+  for (int j = 0; j < n; ++j) {
+    if (hub[static_cast<std::size_t>(j)]) continue;
+    for (const int i : adjacent[static_cast<std::size_t>(j)]) {
+      if (hub[static_cast<std::size_t>(i)]) continue;
+      for (const int other : adjacent[static_cast<std::size_t>(i)]) {
+        const int group = group_of[static_cast<std::size_t>(other)];
+        if (group >= hub_groups) forbidden_by[static_cast<std::size_t>(group)] = j;
+      }
+    }
+    int group = hub_groups;
+    while (group < static_cast<int>(coloring.groups.size()) &&
+           forbidden_by[static_cast<std::size_t>(group)] == j) {
+      ++group;
+    }
+    if (group == static_cast<int>(coloring.groups.size())) coloring.groups.emplace_back();
+    coloring.groups[static_cast<std::size_t>(group)].push_back(j);
+    group_of[static_cast<std::size_t>(j)] = group;
+  }
+  // The lower triangle by columns, each entry with the difference it is read from.
+  for (int j = 0; j < n; ++j) {
+    for (const int i : adjacent[static_cast<std::size_t>(j)]) {
+      if (i < j) continue;
+      coloring.rows.push_back(i);
+      coloring.cols.push_back(j);
+      // A hub column, or a non-hub row of a colored column: the column's own group; a hub
+      // row of a colored column: the hub's column (the Hessian is symmetric).
+      const bool from_column =
+          hub[static_cast<std::size_t>(j)] || !hub[static_cast<std::size_t>(i)];
+      const int source = from_column ? j : i;
+      coloring.entry_group.push_back(group_of[static_cast<std::size_t>(source)]);
+      coloring.entry_component.push_back(from_column ? i : j);
+      coloring.entry_step.push_back(source);
+    }
+  }
+  return coloring;
+}
+
 std::vector<int> JacobianColumns::entry_columns() const {
   std::vector<int> columns(rows.size());
   for (std::size_t j = 0; j + 1 < starts.size(); ++j) {

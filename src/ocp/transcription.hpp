@@ -63,6 +63,24 @@ struct JacobianColumns {
   std::vector<int> entry_columns() const;
 };
 
+/// The structure of the Hessian of the Lagrangian sigma f + w' c (lower triangle) and how its
+/// values come from differences of the exact Lagrangian gradient: the variables of a group
+/// are perturbed at once (one gradient evaluation per group), which the structure allows
+/// when no row of the Hessian, apart from the hubs' rows, holds two of them (a distance-2
+/// coloring of the columns). A hub is a variable coupled to at least half of all variables
+/// (a parameter such as a free final time, acting on every segment): a group of its own,
+/// whose column also gives, by symmetry, the hub rows of the other columns. Multiple
+/// shooting needs about as many groups as a segment has local variables, whatever the
+/// number of segments; single shooting's Hessian is dense (one group per variable).
+struct HessianColoring {
+  std::vector<int> rows;  ///< entry k's row (rows[k] >= cols[k]); by columns, rows ascending
+  std::vector<int> cols;  ///< entry k's column
+  std::vector<std::vector<int>> groups;  ///< the variables perturbed together, per group
+  /// Entry k is component entry_component[k] of group entry_group[k]'s gradient difference,
+  /// divided by the step of variable entry_step[k].
+  std::vector<int> entry_group, entry_component, entry_step;
+};
+
 /// The NLP layout of a problem, fixed for one solve.
 class Transcription {
  public:
@@ -112,6 +130,16 @@ class Transcription {
   std::vector<std::vector<int>> jacobian_structure() const;
   /// The same structure by columns, for the sparse backend.
   JacobianColumns jacobian_columns() const;
+  /// Sets of variables whose pairs cover the Hessian of the Lagrangian: each function of
+  /// the NLP (the objective, each row) contributes the pairs of one or more blocks. A row
+  /// depends on the variables of its Jacobian row (a continuity row's subtracted node state
+  /// only linearly: left out); an integral (the Lagrange term, an integral path constraint)
+  /// is a sum over segments, one block per segment; a Mayer term or boundary condition sees
+  /// the initial and final states and the parameters: the variables acting on the first and
+  /// last segments (every segment when the problem has interior events).
+  std::vector<std::vector<int>> hessian_blocks() const;
+  /// The Hessian's structure and its groups (see HessianColoring).
+  HessianColoring hessian_coloring() const;
 
   /// Physical value = scale * NLP value (per variable).
   const Eigen::VectorXd& scale() const { return scale_; }

@@ -32,7 +32,7 @@ namespace tomp::nlp {
 /// The NLP backends.
 enum class NlpSolver {
   kSlsqp,  ///< Kraft's SLSQP, ours (dense; tomp::nlp::Slsqp)
-  kIpopt,  ///< IPOPT (interior point, sparse Jacobian, limited-memory Hessian)
+  kIpopt,  ///< IPOPT (interior point, sparse Jacobian, exact or limited-memory Hessian)
 };
 
 /// The name as written in problem files and options: "slsqp", "ipopt".
@@ -78,12 +78,30 @@ SolverStatus status_of(SlsqpStatus status) noexcept;
 /// IPOPT's own settings, beyond the common fields it shares with SLSQP
 /// (SolverOptions::common: accuracy -> tol, max_iterations -> max_iter, and the tolerances;
 /// ocp::SolveOptions maps its tolerance and max_iterations onto those). Ignored by SLSQP.
-/// The Hessian is always IPOPT's limited-memory quasi-Newton approximation
-/// (hessian_approximation = limited-memory): NlpProblem has no second derivatives.
+/// The Hessian of the Lagrangian IPOPT uses.
+enum class IpoptHessian {
+  /// The problem's JacobianStructure::hessian (IPOPT's hessian_approximation = exact) when it
+  /// gives one; otherwise the limited-memory approximation.
+  kExact,
+  /// IPOPT's limited-memory quasi-Newton approximation (hessian_approximation =
+  /// limited-memory), whatever the problem gives.
+  kLimitedMemory,
+};
+
+/// The name as written in problem files: "exact", "limited_memory".
+std::string_view to_string(IpoptHessian hessian) noexcept;
+
+/// The choice with the given name ("exact" or "limited_memory", exactly). Throws
+/// tomp::InvalidArgument naming the unknown text.
+IpoptHessian parse_ipopt_hessian(std::string_view name);
+
 struct IpoptOptions {
   /// IPOPT's print_level, 0..12. 0 (the default) silences IPOPT's own output: the iteration
   /// log is tomp's, through the callback, the same for every backend.
   int print_level = 0;
+  /// The Hessian: the problem's exact one when it has one (ocp::solve always gives one), or
+  /// IPOPT's limited-memory approximation. HESSIAN_DEFAULT_DOC
+  IpoptHessian hessian = IpoptHessian::kExact;
   /// Pairs of steps the limited-memory Hessian keeps (limited_memory_max_history), >= 1;
   /// IPOPT's default 6. More pairs cost O(pairs x n) per iteration and may save iterations on
   /// problems whose curvature the few last steps miss.
