@@ -325,8 +325,13 @@ SegmentRange Transcription::row_segments(int r) const {
       int q = 0;
       while (q < last && node_breakpoint(q + 1) < k) ++q;
       // A path constraint at a node also sees the control there, which a constant control
-      // takes from the next segment's interval.
-      const bool at_node = q < last && node_breakpoint(q + 1) == k &&
+      // takes from the next segment's interval (a linear or cubic control's value there
+      // acts on segment q as well).
+      const bool constant_control =
+          std::any_of(problem_->controls().begin(), problem_->controls().end(), [](const auto& c) {
+            return c.options.order == control::Interpolation::kConstant;
+          });
+      const bool at_node = constant_control && q < last && node_breakpoint(q + 1) == k &&
                            breakpoints()[static_cast<std::size_t>(k)] == s;
       return {q, raw.kind == RawKind::kPathPoint && at_node ? q + 1 : q};
     }
@@ -397,9 +402,12 @@ std::vector<std::vector<int>> Transcription::hessian_blocks() const {
   if (!problem_->events().empty()) {
     endpoint_block = acting_on(0, last);
   } else {
-    endpoint_block = segment_blocks.front();
-    endpoint_block.insert(
-        endpoint_block.end(), segment_blocks.back().begin(), segment_blocks.back().end());
+    // The initial states are variables themselves (no integration before them); the final
+    // states are the last segment's end; parameters act on every segment.
+    endpoint_block = segment_blocks.back();
+    for (int i = 0; i < static_cast<int>(problem_->states().size()); ++i) {
+      if (initial_state_variable(i) >= 0) endpoint_block.push_back(initial_state_variable(i));
+    }
     std::sort(endpoint_block.begin(), endpoint_block.end());
     endpoint_block.erase(std::unique(endpoint_block.begin(), endpoint_block.end()),
                          endpoint_block.end());
@@ -473,10 +481,19 @@ HessianColoring Transcription::hessian_coloring() const {
   }
   // Greedy distance-2 coloring of the other columns over the non-hub rows: a column takes
   // the first group none of whose members shares such a row with it.
+  // Columns with the most entries first (the largest-first order of greedy coloring: the
+  // most constrained columns choose while most groups are still open).
   const int hub_groups = static_cast<int>(coloring.groups.size());
-  std::vector<int> forbidden_by(static_cast<std::size_t>(n) + 1, -1);
+  std::vector<int> order;
   for (int j = 0; j < n; ++j) {
-    if (hub[static_cast<std::size_t>(j)]) continue;
+    if (!hub[static_cast<std::size_t>(j)]) order.push_back(j);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int l, int r) {
+    return adjacent[static_cast<std::size_t>(l)].size() >
+           adjacent[static_cast<std::size_t>(r)].size();
+  });
+  std::vector<int> forbidden_by(static_cast<std::size_t>(n) + 1, -1);
+  for (const int j : order) {
     for (const int i : adjacent[static_cast<std::size_t>(j)]) {
       if (hub[static_cast<std::size_t>(i)]) continue;
       for (const int other : adjacent[static_cast<std::size_t>(i)]) {

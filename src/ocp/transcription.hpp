@@ -135,8 +135,9 @@ class Transcription {
   /// depends on the variables of its Jacobian row (a continuity row's subtracted node state
   /// only linearly: left out); an integral (the Lagrange term, an integral path constraint)
   /// is a sum over segments, one block per segment; a Mayer term or boundary condition sees
-  /// the initial and final states and the parameters: the variables acting on the first and
-  /// last segments (every segment when the problem has interior events).
+  /// the initial states (variables themselves), the final states and the parameters: the
+  /// free initial states and the variables acting on the last segment (every segment when
+  /// the problem has interior events).
   std::vector<std::vector<int>> hessian_blocks() const;
   /// The Hessian's structure and its groups (see HessianColoring).
   HessianColoring hessian_coloring() const;
