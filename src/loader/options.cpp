@@ -336,6 +336,22 @@ const std::vector<Entry>& entries() {
           o.ocp->ipopt.print_level = to_int(v.integer);
           return std::string();
         });
+    add("ipopt_hessian",
+        Type::kString,
+        "\"exact\"",
+        "IPOPT's Hessian of the Lagrangian: \"exact\" (from the exact gradients) or "
+        "\"limited_memory\" (quasi-Newton); read with nlp_solver = \"ipopt\"",
+        true,
+        false,
+        [](const OptionValue& v, detail::OptionTargets& o) {
+          try {
+            o.ocp->ipopt.hessian = nlp::parse_ipopt_hessian(v.text);
+          } catch (const InvalidArgument&) {
+            return fmt::format(
+                R"(unknown IPOPT Hessian "{}" (expected "exact" or "limited_memory"))", v.text);
+          }
+          return std::string();
+        });
     add("rk4_step",
         Type::kNumber,
         "1e-3",

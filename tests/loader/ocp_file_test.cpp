@@ -296,6 +296,7 @@ transcription = "multiple"
 shooting_segments = 12
 nlp_solver = "slsqp"
 ipopt_print_level = 3
+ipopt_hessian = "limited_memory"
 rk4_step = 0.01
 max_ode_steps = 1000
 integral_tolerance = 1e-9
@@ -328,11 +329,12 @@ max_memory_mb = 4096.5
   EXPECT_EQ(o.transcription, tomp::ocp::TranscriptionMethod::kMultiple);
   EXPECT_EQ(o.shooting_segments, 12);
   EXPECT_EQ(o.ipopt.print_level, 3);
+  EXPECT_EQ(o.ipopt.hessian, tomp::nlp::IpoptHessian::kLimitedMemory);
   EXPECT_NO_THROW(o.validate());
   // Every option of the table for optimal-control files is in this test.
   int ocp_options = 0;
   for (const auto& d : tomp::loader::option_descriptions()) ocp_options += d.ocp ? 1 : 0;
-  EXPECT_EQ(ocp_options, 24);
+  EXPECT_EQ(ocp_options, 25);
 }
 
 TEST(OcpFile, ExactGradientsMatchDifferences) {

@@ -172,6 +172,88 @@ TEST_F(Ipopt, UsesTheSparseStructureAndItsGradients) {
   EXPECT_LE((ipopt.x - slsqp.x).lpNorm<Eigen::Infinity>(), 1e-5);
 }
 
+// HS71's Hessian of sigma f + w' c, the lower triangle of the 4 x 4 matrix by columns.
+tomp::nlp::LagrangianHessian hs71_hessian(int& calls) {
+  tomp::nlp::LagrangianHessian hessian;
+  for (int j = 0; j < 4; ++j) {
+    for (int i = j; i < 4; ++i) {
+      hessian.rows.push_back(i);
+      hessian.cols.push_back(j);
+    }
+  }
+  hessian.values = [&calls](const V& x, double sigma, const V& w, V& values) {
+    ++calls;
+    M f = M::Zero(4, 4);  // f = x0 x3 (x0 + x1 + x2) + x2
+    f(0, 0) = 2.0 * x(3);
+    f(1, 0) = f(2, 0) = x(3);
+    f(3, 0) = 2.0 * x(0) + x(1) + x(2);
+    f(3, 1) = f(3, 2) = x(0);
+    const double p = x(0) * x(1) * x(2) * x(3);
+    Eigen::Index k = 0;
+    for (int j = 0; j < 4; ++j) {
+      for (int i = j; i < 4; ++i) {
+        // c0 = |x|^2 - 40: 2 I; c1 = x0 x1 x2 x3 - 25: p / (x_i x_j) off the diagonal.
+        const double c0 = i == j ? 2.0 : 0.0;
+        const double c1 = i == j ? 0.0 : p / (x(i) * x(j));
+        values(k++) = sigma * f(i, j) + w(0) * c0 + w(1) * c1;
+      }
+    }
+    return true;
+  };
+  return hessian;
+}
+
+TEST(IpoptHessianOption, NamesRoundTrip) {
+  for (const auto hessian :
+       {tomp::nlp::IpoptHessian::kExact, tomp::nlp::IpoptHessian::kLimitedMemory})
+    EXPECT_EQ(tomp::nlp::parse_ipopt_hessian(tomp::nlp::to_string(hessian)), hessian);
+  EXPECT_EQ(tomp::nlp::to_string(tomp::nlp::IpoptHessian::kLimitedMemory), "limited_memory");
+  EXPECT_THROW(tomp::nlp::parse_ipopt_hessian("bfgs"), tomp::InvalidArgument);
+  EXPECT_EQ(tomp::nlp::IpoptOptions{}.hessian, tomp::nlp::IpoptHessian::kExact);
+}
+
+TEST_F(Ipopt, UsesTheExactHessianWhenGivenAndAskedFor) {
+  int calls = 0;
+  tomp::nlp::JacobianStructure structure;  // dense Jacobian, exact Hessian
+  structure.hessian = hs71_hessian(calls);
+  const auto exact = tomp::nlp::minimize(hs71(), kHs71Start, ipopt_options(), structure);
+  EXPECT_EQ(exact.status, SolverStatus::kConverged) << exact.message;
+  EXPECT_NEAR(exact.objective, kHs71Optimum, 1e-6);
+  EXPECT_GE(calls, exact.iterations);  // one Hessian per iteration at least
+  const int exact_calls = calls;
+  SolverOptions options = ipopt_options();
+  options.ipopt.hessian = tomp::nlp::IpoptHessian::kLimitedMemory;
+  const auto limited = tomp::nlp::minimize(hs71(), kHs71Start, options, structure);
+  EXPECT_EQ(limited.status, SolverStatus::kConverged) << limited.message;
+  EXPECT_NEAR(limited.objective, kHs71Optimum, 1e-6);
+  EXPECT_EQ(calls, exact_calls);  // never asked for
+  // Newton's steps are not the quasi-Newton ones: the first iterates differ (both take 8
+  // iterations on HS71).
+  ASSERT_FALSE(exact.records.empty());
+  ASSERT_FALSE(limited.records.empty());
+  EXPECT_NE(exact.records.front().objective, limited.records.front().objective);
+  // Without a Hessian, kExact falls back to the limited-memory approximation.
+  const auto fallback = tomp::nlp::minimize(hs71(), kHs71Start, ipopt_options());
+  EXPECT_EQ(fallback.iterations, limited.iterations);
+  ASSERT_FALSE(fallback.records.empty());
+  EXPECT_EQ(fallback.records.front().objective, limited.records.front().objective);
+}
+
+TEST_F(Ipopt, RejectsAHessianStructureOutsideTheLowerTriangle) {
+  int calls = 0;
+  tomp::nlp::JacobianStructure structure;
+  structure.hessian = hs71_hessian(calls);
+  structure.hessian.rows[1] = 0;  // (0, 0) twice... and
+  structure.hessian.cols[1] = 1;  // (0, 1): above the diagonal
+  EXPECT_THROW(tomp::nlp::minimize(hs71(), kHs71Start, ipopt_options(), structure),
+               tomp::InvalidArgument);
+  structure.hessian = hs71_hessian(calls);
+  structure.hessian.cols.pop_back();
+  EXPECT_THROW(tomp::nlp::minimize(hs71(), kHs71Start, ipopt_options(), structure),
+               tomp::InvalidArgument);
+  EXPECT_EQ(calls, 0);
+}
+
 TEST_F(Ipopt, StopsAtTheIterationLimit) {
   auto options = ipopt_options();
   options.common.max_iterations = 2;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Multiple shooting with IPOPT (its sparse Jacobian, limited-memory Hessian) reaches single
-// shooting's optimum: the brachistochrone (free final time, with and without its state
+// Multiple shooting with IPOPT (its sparse Jacobian, exact or limited-memory Hessian) reaches
+// single shooting's optimum: the brachistochrone (free final time, with and without its state
 // constraint, N equal segments) and every benchmark file of tests/data within the file's
 // reference tolerance.
 #include <gtest/gtest.h>
@@ -89,6 +89,36 @@ TEST(MultipleShootingIpopt, SolveOptionsReachIpopt) {
   EXPECT_THROW(tomp::ocp::solve(problem, options), tomp::InvalidArgument);
 }
 
+TEST(MultipleShootingIpopt, TheHessianOptionOfProblemFiles) {
+  const fs::path path = fs::path(TOMP_SOURCE_DIR) / "tests/data/S8-goddard-rocket.toml";
+  const auto exact = tomp::loader::load_problem_file(path);
+  EXPECT_EQ(std::get<tomp::loader::OcpFile>(exact.content).options.ipopt.hessian,
+            tomp::nlp::IpoptHessian::kExact);
+  const auto limited = tomp::loader::load_problem_file(
+      path, std::vector<tomp::loader::Override>{{"ipopt_hessian", "limited_memory"}});
+  EXPECT_EQ(std::get<tomp::loader::OcpFile>(limited.content).options.ipopt.hessian,
+            tomp::nlp::IpoptHessian::kLimitedMemory);
+  EXPECT_THROW(tomp::loader::load_problem_file(
+                   path, std::vector<tomp::loader::Override>{{"ipopt_hessian", "bfgs"}}),
+               tomp::Error);
+}
+
+TEST(MultipleShootingIpopt, BothHessiansReachTheBrachistochroneOptimum) {
+  if (!have_ipopt()) GTEST_SKIP() << "built without IPOPT";
+  const auto problem = tomp::examples::make_brachistochrone({.constrained = true});
+  SolveOptions options = multiple_ipopt(tomp::examples::brachistochrone_options(), 0);
+  const Solution exact = tomp::ocp::solve(problem, options);
+  options.ipopt.hessian = tomp::nlp::IpoptHessian::kLimitedMemory;
+  const Solution limited = tomp::ocp::solve(problem, options);
+  ASSERT_TRUE(exact.converged()) << exact.full_report();
+  ASSERT_TRUE(limited.converged()) << limited.full_report();
+  EXPECT_NEAR(exact.objective, limited.objective, 1e-6);
+  // Different steps: the option reaches IPOPT.
+  ASSERT_FALSE(exact.history.empty());
+  ASSERT_FALSE(limited.history.empty());
+  EXPECT_NE(exact.history.front().objective, limited.history.front().objective);
+}
+
 class MultipleShootingIpoptFile : public testing::TestWithParam<const char*> {};
 
 TEST_P(MultipleShootingIpoptFile, ReachesTheReferenceLikeSingleShooting) {
@@ -112,11 +142,9 @@ TEST_P(MultipleShootingIpoptFile, ReachesTheReferenceLikeSingleShooting) {
   EXPECT_LT(shot.max_constraint_violation, 1e-5);
 }
 
-// Not yet (docs/nlp.md, "Multiple shooting with IPOPT"; measured with the default options of
-// the files): S8 Goddard (iteration limit 500, objective 1.01179 against 1.01284), S11
-// hanging chain (iteration limit, iterates
-// far from the optimum), S13 hang glider (iteration limit 500 after 33 s, objective 1248.67
-// against 1247.70 +- 0.3). They are not passed by loosening anything: they stay failures.
+// Every file: S8 Goddard, S11 hanging chain and S13 hang glider converge with the exact
+// Hessian (IpoptOptions::hessian, the default); with the limited-memory one they stopped at
+// the iteration limit (docs/nlp.md, "Multiple shooting with IPOPT").
 INSTANTIATE_TEST_SUITE_P(TestData,
                          MultipleShootingIpoptFile,
                          testing::Values("S1-bryson-denham.toml",
@@ -126,9 +154,12 @@ INSTANTIATE_TEST_SUITE_P(TestData,
                                          "S5-van-der-pol.toml",
                                          "S6-rayleigh-unconstrained.toml",
                                          "S7-linear-tangent-steering.toml",
+                                         "S8-goddard-rocket.toml",
                                          "S9-robot-arm-min-time.toml",
                                          "S10-catalyst-mixing.toml",
+                                         "S11-hanging-chain.toml",
                                          "S12-gasoil-parameter-estimation.toml",
+                                         "S13-hang-glider.toml",
                                          "S14-lotka-volterra-fishing.toml"));
 
 }  // namespace
