@@ -119,6 +119,7 @@ void print(const std::string& name, const std::string& config, const Measured& m
              s.x.size(),
              m.median_seconds,
              m.median_seconds / std::max(1, s.iterations));
+  if (!s.converged()) fmt::print("{:<34}   {}\n", "", s.message);  // why it stopped
   std::fflush(stdout);  // progress of a long run
 }
 

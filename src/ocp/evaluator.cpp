@@ -129,11 +129,12 @@ bool Evaluator::sparse_gradients(const Eigen::VectorXd& x,
 bool Evaluator::lagrangian_gradient(double sigma,
                                     const Eigen::VectorXd& weights,
                                     const JacobianColumns& jacobian,
-                                    Eigen::VectorXd& gradient) {
+                                    Eigen::VectorXd& gradient,
+                                    std::span<const int> directions) {
   const bool cached = sparse_pattern_ == &jacobian && sparse_x_ == nominal_x_;
   if (!cached) {
     work_values_.resize(static_cast<Eigen::Index>(jacobian.rows.size()));
-    if (!exact_gradients(work_g_, nullptr, &jacobian, &work_values_)) return false;
+    if (!exact_gradients(work_g_, nullptr, &jacobian, &work_values_, directions)) return false;
   }
   const Eigen::VectorXd& g = cached ? sparse_g_ : work_g_;
   const Eigen::VectorXd& values = cached ? sparse_values_ : work_values_;
@@ -168,10 +169,18 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
     const double h = std::sqrt(kEpsilon) * std::max(1.0, std::abs(x[j]));
     step[j] = x[j] + h <= tr.upper()[j] ? h : -h;
   }
-  // The entries each group's difference gives.
+  // The entries each group's difference gives, and the gradient components they read (the
+  // lower triangle's: about half of a column's, so about half of the dual directions).
   std::vector<std::vector<int>> entries(coloring.groups.size());
+  std::vector<std::vector<int>> components(coloring.groups.size());
   for (std::size_t k = 0; k < coloring.entry_group.size(); ++k) {
-    entries[static_cast<std::size_t>(coloring.entry_group[k])].push_back(static_cast<int>(k));
+    const auto group = static_cast<std::size_t>(coloring.entry_group[k]);
+    entries[group].push_back(static_cast<int>(k));
+    components[group].push_back(coloring.entry_component[k]);
+  }
+  for (auto& list : components) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
   }
   values.resize(static_cast<Eigen::Index>(coloring.rows.size()));
   bool ok = true;
@@ -186,7 +195,7 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
     }
     // The perturbed run is the nominal one of its gradient (Simulator::run_from).
     nominal_x_ = perturbed;
-    ok = lagrangian_gradient(sigma, weights, jacobian, perturbed_gradient_);
+    ok = lagrangian_gradient(sigma, weights, jacobian, perturbed_gradient_, components[group]);
     for (const int k : entries[group]) {
       const auto e = static_cast<std::size_t>(k);
       values[k] = (perturbed_gradient_[coloring.entry_component[e]] -
@@ -229,7 +238,8 @@ RunPlan Evaluator::plan_for(std::span<const int> variables) const {
 bool Evaluator::exact_gradients(Eigen::VectorXd& g,
                                 Eigen::MatrixXd* jacobian,
                                 const JacobianColumns* pattern,
-                                Eigen::VectorXd* values) {
+                                Eigen::VectorXd* values,
+                                std::span<const int> subset) {
   const auto& tr = *transcription_;
   const int n = tr.num_variables();
   const int m = tr.num_equalities() + tr.num_inequalities();
@@ -239,12 +249,17 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
   // Directions are grouped by the breakpoint where their influence starts, so that a
   // chunk of late knot values (or of late node states) integrates a late part only (see
   // Simulator::run_from).
-  std::vector<int> order(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  TOMP_ASSERT(subset.empty() || pattern != nullptr);
+  std::vector<int> order(subset.begin(), subset.end());
+  if (subset.empty()) {
+    order.resize(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  }
   std::stable_sort(order.begin(), order.end(), [&](int l, int r) {
     return tr.first_influence(l) < tr.first_influence(r);
   });
-  const int chunks = (n + kGradientDirections - 1) / kGradientDirections;
+  const int num_directions = static_cast<int>(order.size());
+  const int chunks = (num_directions + kGradientDirections - 1) / kGradientDirections;
   const int threads = static_cast<int>(duals_.size());
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
@@ -263,7 +278,7 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
     auto& x = xs[static_cast<std::size_t>(thread)];
     auto& c = cs[static_cast<std::size_t>(thread)];
     const int first = chunk * kGradientDirections;
-    const int count = std::min(kGradientDirections, n - first);
+    const int count = std::min(kGradientDirections, num_directions - first);
     // The point without seeds, once per thread: each chunk clears its own seeds after its
     // run (a full reset per chunk would cost O(n) per chunk, O(n^2) per gradient).
     if (x.size() != n) {

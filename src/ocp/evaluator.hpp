@@ -71,20 +71,25 @@ class Evaluator {
   bool run_nominal(const Eigen::VectorXd& x);
   bool ensure_nominal(const Eigen::VectorXd& x);
   // Writes the Jacobian into `jacobian` (m x n), or with a pattern into its entries' values.
+  // With `directions` (a pattern only), only those variables' components of g and columns
+  // are computed; the others are left as they were.
   bool exact_gradients(Eigen::VectorXd& g,
                        Eigen::MatrixXd* jacobian,
                        const JacobianColumns* pattern,
-                       Eigen::VectorXd* values);
+                       Eigen::VectorXd* values,
+                       std::span<const int> directions = {});
   bool difference_gradients(bool central,
                             bool complete_runs,
                             Eigen::VectorXd& g,
                             Eigen::MatrixXd& jacobian);
   // sigma g + J' weights from the exact gradients at the nominal point, the Jacobian at the
-  // entries of `jacobian`; reuses the last sparse_gradients when it was at that point.
+  // entries of `jacobian`; reuses the last sparse_gradients when it was at that point. With
+  // `directions`, only those components are meaningful (and only they are computed).
   bool lagrangian_gradient(double sigma,
                            const Eigen::VectorXd& weights,
                            const JacobianColumns& jacobian,
-                           Eigen::VectorXd& gradient);
+                           Eigen::VectorXd& gradient,
+                           std::span<const int> directions = {});
   // The parts of the trajectory that the variables in `variables` move.
   RunPlan plan_for(std::span<const int> variables) const;
 
