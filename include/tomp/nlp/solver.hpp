@@ -99,8 +99,12 @@ struct IpoptOptions {
   /// IPOPT's print_level, 0..12. 0 (the default) silences IPOPT's own output: the iteration
   /// log is tomp's, through the callback, the same for every backend.
   int print_level = 0;
-  /// The Hessian: the problem's exact one when it has one (ocp::solve always gives one), or
-  /// IPOPT's limited-memory approximation. HESSIAN_DEFAULT_DOC
+  /// The Hessian: the problem's exact one when it has one (ocp::solve gives one with exact
+  /// gradients), or IPOPT's limited-memory approximation. Exact by default: on the files of
+  /// tests/data it converges where the approximation stopped at the iteration limit (S8, S11,
+  /// S13) and takes fewer iterations; the approximation is cheaper per iteration and may be
+  /// faster where it converges (docs/nlp.md, "The exact Hessian").
+  /// Problem files: ipopt_hessian = "exact" | "limited_memory".
   IpoptHessian hessian = IpoptHessian::kExact;
   /// Pairs of steps the limited-memory Hessian keeps (limited_memory_max_history), >= 1;
   /// IPOPT's default 6. More pairs cost O(pairs x n) per iteration and may save iterations on
