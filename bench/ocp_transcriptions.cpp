@@ -120,7 +120,7 @@ void print(const std::string& name, const std::string& config, const Measured& m
              m.median_seconds,
              m.median_seconds / std::max(1, s.iterations));
   if (!s.converged()) fmt::print("{:<34}   {}\n", "", s.message);  // why it stopped
-  std::fflush(stdout);  // progress of a long run
+  std::fflush(stdout);                                             // progress of a long run
 }
 
 void print_header() {
