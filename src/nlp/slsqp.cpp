@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -24,6 +26,23 @@ constexpr double kMaxDiagonalRatio = 1e14;  // slsqp.md §12.5
 // Powell's damping threshold (slsqp.md §8): the updated B keeps at least this fraction of
 // its curvature s'Bs along the step; also the smallest factor of the sizing (self_scaling).
 constexpr double kPowellThreshold = 0.2;
+// Probes of a stationary point of the violation (SlsqpOptions::max_restorations): radii
+// relative to each variable's bound half-width, smallest first, kProbesPerRadius each, and
+// the least relative decrease that counts.
+constexpr double kProbeRadii[] = {0.01, 0.1, 1.0};
+constexpr int kProbesPerRadius = 8;
+constexpr int kNumProbes = kProbesPerRadius * static_cast<int>(std::size(kProbeRadii));
+constexpr double kProbeDecrease = 0.99;
+constexpr std::uint64_t kProbeSeed = 0x9E3779B97F4A7C15ULL;
+
+// SplitMix64 (Steele, Lea and Flood 2014): portable, unlike the distributions of <random>,
+// so the probes are the same on every platform.
+std::uint64_t next_random(std::uint64_t& state) noexcept {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
 
 }  // namespace
 
@@ -169,28 +188,36 @@ Request Slsqp::resume() {
       if (!g_.allFinite() || !a_.allFinite())
         return finish(SlsqpStatus::kNonFiniteGradient,
                       "gradient or Jacobian is NaN or Inf at the starting point");
-      gradients_current_ = true;
       summary_.iterations = 0;
-      ireset_ = 0;
-      s_.setZero();
-      mu_.setZero();
-      r_.setZero();
-      f0_ = f_;
-      badlin_ = false;
-      elastic_stationary_ = false;
-      elastic_rho_ = 0.0;
-      max_scaled_multiplier_ = 0.0;
-      reset_hessian();
-      return iterate();
+      return begin_iterations();
     }
     case Phase::kLineSearch:
       return line_search();
     case Phase::kGradients:
       return after_gradients();
+    case Phase::kProbe:
+      return probe_result();
+    case Phase::kRestore:
+      return restored();
     default:
       break;
   }
   throw InvalidArgument("resume: the solver is not running");
+}
+
+Request Slsqp::begin_iterations() {
+  gradients_current_ = true;
+  ireset_ = 0;
+  s_.setZero();
+  mu_.setZero();
+  r_.setZero();
+  f0_ = f_;
+  badlin_ = false;
+  elastic_stationary_ = false;
+  elastic_rho_ = 0.0;
+  max_scaled_multiplier_ = 0.0;
+  reset_hessian();
+  return iterate();
 }
 
 bool Slsqp::reset_hessian() {
@@ -550,12 +577,7 @@ Request Slsqp::iterate() {
     if (elastic_stationary_) {
       // The step at a finite penalty depends on B: confirm with B = I before concluding.
       if (!hessian_is_identity_ && reset_hessian()) continue;
-      if (violation_max(c_) > options_.feasibility_tolerance)
-        return finish(SlsqpStatus::kInfeasible,
-                      fmt::format("the elastic QP at its largest penalty finds no step that "
-                                  "reduces the linearized violation: x is a stationary point "
-                                  "of the constraint violation (max violation {:.3g})",
-                                  violation_max(c_)));
+      if (violation_max(c_) > options_.feasibility_tolerance) return stationary_violation();
       badlin_ = false;  // feasible: judged by the usual tests below
     }
     // Multipliers, penalty weights, test A, slope (slsqp.md §6).
@@ -859,6 +881,109 @@ void Slsqp::ldl_update(Eigen::VectorXd& z, double sigma) {
     }
     t = tp;
   }
+}
+
+Request Slsqp::stationary_violation() {
+  // The elastic QP found no step that reduces the linearized violation, with B = I too: x_k
+  // is a first-order stationary point of the violation. That is no local minimum where the
+  // constraints lose their sensitivity (a free final time at 0: the states do not depend on
+  // the controls there, and the violation is flat in them), so probe around x_k before
+  // calling the problem infeasible (SlsqpOptions::max_restorations).
+  stationary_violation_ = violation_sum(c_);
+  probe_ = 0;
+  probe_seed_ = kProbeSeed;
+  probe_violation_ = kInf;
+  return next_probe();
+}
+
+Request Slsqp::next_probe() {
+  // Uniform in the box of half-width radius * w_i around x_k, clipped into the bounds; w_i
+  // is the half-width of the bounds (max(|x_i|, 1) without both). Each component on its
+  // own: the decrease may need a large move of some variables and a small one of others.
+  const double radius = kProbeRadii[probe_ / kProbesPerRadius];
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const bool bounded = std::isfinite(lower_(i)) && std::isfinite(upper_(i));
+    const double width = bounded ? 0.5 * (upper_(i) - lower_(i)) : std::max(std::abs(xk_(i)), 1.0);
+    const double lo = std::max(lower_(i), xk_(i) - radius * width);
+    const double hi = std::min(upper_(i), xk_(i) + radius * width);
+    const double u = static_cast<double>(next_random(probe_seed_) >> 11) * 0x1.0p-53;  // [0, 1)
+    x_(i) = std::clamp(lo + u * (hi - lo), lower_(i), upper_(i));
+  }
+  phase_ = Phase::kProbe;
+  request_ = Request::kEvaluateFunctions;
+  return request_;
+}
+
+Request Slsqp::probe_result() {
+  ++summary_.violation_probes;
+  if (std::isfinite(f_trial_) && c_trial_.allFinite()) {
+    const double violation = violation_sum(c_trial_);
+    if (violation < probe_violation_) {
+      probe_violation_ = violation;
+      probe_x_ = x_;
+      probe_c_ = c_trial_;
+      probe_f_ = f_trial_;
+    }
+  }
+  ++probe_;
+  const double radius = kProbeRadii[(probe_ - 1) / kProbesPerRadius];
+  if (probe_ % kProbesPerRadius == 0) {
+    if (probe_violation_ <= kProbeDecrease * stationary_violation_) {
+      if (summary_.restorations >= options_.max_restorations)
+        return finish(SlsqpStatus::kLineSearchFailed,
+                      fmt::format("x is a stationary point of the constraint violation (sum "
+                                  "{:.3g}, max {:.3g}) but no local minimum: a probe at {:g} of "
+                                  "the bounds' half-widths has violation sum {:.3g}; the {} "
+                                  "restorations allowed are used up",
+                                  stationary_violation_,
+                                  violation_max(c_),
+                                  radius,
+                                  probe_violation_,
+                                  options_.max_restorations));
+      return restore();
+    }
+    probe_violation_ = kInf;  // each radius on its own: the smallest one that shows a decrease
+  }
+  if (probe_ < kNumProbes) return next_probe();
+  return finish(SlsqpStatus::kInfeasible,
+                fmt::format("x is a local minimum of the constraint violation as far as probed "
+                            "(max violation {:.3g}): the elastic QP at its largest penalty finds "
+                            "no step that reduces the linearized violation, and none of {} "
+                            "probes at {:g} to {:g} of the bounds' half-widths has less",
+                            violation_max(c_),
+                            kNumProbes,
+                            kProbeRadii[0],
+                            kProbeRadii[std::size(kProbeRadii) - 1]));
+}
+
+Request Slsqp::restore() {
+  // Restart at the best probe: a new start, with what was learnt at the stationary point (B,
+  // penalties, multipliers) discarded; only the counters go on.
+  ++summary_.restorations;
+  x_ = probe_x_;
+  xk_ = x_;
+  f_ = probe_f_;
+  c_ = probe_c_;
+  gradients_current_ = false;
+  summary_.objective = f_;
+  IterationRecord record{summary_.iterations, f_, violation_max(c_), 1.0, kkt_k_, probe_, false};
+  record.restoration = true;
+  summary_.records.push_back(record);
+  record.x = &x_;
+  if (options_.callback && options_.callback(record) == CallbackAction::kStop)
+    return finish(SlsqpStatus::kInterrupted, "stopped by the callback");
+  phase_ = Phase::kRestore;
+  request_ = Request::kEvaluateGradients;
+  return request_;
+}
+
+Request Slsqp::restored() {
+  if (!g_new_.allFinite() || !a_new_.allFinite())
+    return finish(SlsqpStatus::kNonFiniteGradient,
+                  "gradient or Jacobian is NaN or Inf at the restoration point");
+  g_ = g_new_;
+  a_ = a_new_;
+  return begin_iterations();
 }
 
 Request Slsqp::no_descent() {

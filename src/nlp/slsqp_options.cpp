@@ -60,6 +60,8 @@ std::vector<std::string> SlsqpOptions::validation_errors() const {
   if (max_second_order_corrections < 1)
     errors.push_back(fmt::format("max_second_order_corrections: {}, expected >= 1",
                                  max_second_order_corrections));
+  if (max_restorations < 0)
+    errors.push_back(fmt::format("max_restorations: {}, expected >= 0", max_restorations));
   if (max_hessian_resets < 1)
     errors.push_back(fmt::format("max_hessian_resets: {}, expected >= 1", max_hessian_resets));
   if (nnls_max_iterations < 0)

@@ -73,6 +73,9 @@ std::string SlsqpSummary::full_report() const {
     out += fmt::format("  second-order corrections  {}\n", second_order_corrections);
   if (elastic_iterations > 0)
     out += fmt::format("  elastic QP iterations     {}\n", elastic_iterations);
+  if (violation_probes > 0)
+    out += fmt::format("  violation probes          {}\n", violation_probes);
+  if (restorations > 0) out += fmt::format("  restorations              {}\n", restorations);
   out += fmt::format("  wall time                 {:.6f} s\n", wall_seconds);
   if (start_point_clipped) out += "  warning                   x0 was clipped into the bounds\n";
   out += "  x                        ";

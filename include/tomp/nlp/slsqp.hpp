@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <cstdint>
 
 #include "tomp/linalg/lsei.hpp"
 #include "tomp/nlp/slsqp_options.hpp"
@@ -96,12 +97,18 @@ class Slsqp {
   int num_inequalities() const noexcept { return static_cast<int>(m_ - meq_); }  ///< m_in
 
  private:
-  enum class Phase { kIdle, kStart, kLineSearch, kGradients, kDone };
+  enum class Phase { kIdle, kStart, kLineSearch, kGradients, kProbe, kRestore, kDone };
 
   Request iterate();
   Request trial_point();
   Request line_search();
   Request after_gradients();
+  Request begin_iterations();      // B = I, penalties reset, then iterate(): x_k's f, c, g, A known
+  Request stationary_violation();  // tests a stationary point of the violation by probes
+  Request next_probe();
+  Request probe_result();
+  Request restore();  // restarts at the best probe: gradients wanted there
+  Request restored();
   Request no_descent();
   Request finish(SlsqpStatus status, std::string message);
   bool reset_hessian();
@@ -162,6 +169,13 @@ class Slsqp {
   double elastic_price_ = 0.0;          // l1 price of the last elastic QP solved (0: quadratic)
   double elastic_rho_ = 0.0;            // current elastic penalty (absolute), 0 = not yet set
   double max_scaled_multiplier_ = 0.0;  // largest |multiplier| of a scaled row seen
+  // Probes of a stationary point of the violation (SlsqpOptions::max_restorations).
+  int probe_ = 0;                      // index of the probe being evaluated
+  std::uint64_t probe_seed_ = 0;       // state of the sign generator (fixed seed per test)
+  Eigen::VectorXd probe_x_, probe_c_;  // best probe of the current radius
+  double probe_f_ = 0.0;
+  double probe_violation_ = 0.0;       // its violation sum (+inf: none better yet)
+  double stationary_violation_ = 0.0;  // violation sum at x_k, the point probed
   std::chrono::steady_clock::time_point start_time_;
 
   // LSQ workspace, sized in the constructor (the elastic part on first use).

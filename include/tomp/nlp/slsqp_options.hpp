@@ -25,6 +25,9 @@ struct IterationRecord {
   /// The linearized constraints were inconsistent and the step came from the elastic
   /// (l1-penalty) QP, in which every constraint may be relaxed at a cost.
   bool inconsistent_linearization = false;
+  /// Not a line-search step: the solve restarted here, at a probe with less violation than
+  /// a stationary point of the violation (SlsqpOptions::max_restorations); step_length 1.
+  bool restoration = false;
   /// The accepted point itself, for a callback that saves it (a checkpoint). Valid only
   /// during the callback; null in SlsqpSummary::records, which would otherwise hold n
   /// values per iteration.
@@ -126,10 +129,25 @@ struct SlsqpOptions {
   double elastic_penalty = 1.0;
   /// Largest elastic penalty, relative to max(1, ||grad f||_2), >= elastic_penalty. When
   /// even this penalty yields no step that reduces the linearized violation, the point is a
-  /// stationary point of the violation: the solve ends "infeasible" there (after the same
-  /// outcome with B = I). Larger values cost accuracy of the elastic step (the least-squares
-  /// form of the l1 price is worse conditioned).
+  /// stationary point of the violation (after the same outcome with B = I), which is tested
+  /// for being a local minimum by probes (max_restorations). Larger values cost accuracy of
+  /// the elastic step (the least-squares form of the l1 price is worse conditioned).
   double max_elastic_penalty = 1e4;
+  /// Restarts allowed per solve from a probe point, >= 0. A stationary point of the
+  /// violation above the feasibility tolerance need not be a local minimum of it: the
+  /// violation's gradient also vanishes where the constraints lose their sensitivity (a free
+  /// final time pushed to 0, where the states no longer depend on the controls). Before
+  /// "infeasible", f and c are evaluated at 24 probe points around x: 8 per radius, 0.01,
+  /// 0.1 and 1 times the half-width w_i of each variable's bounds (max(|x_i|, 1) for a
+  /// variable without both bounds), each uniformly distributed in the box
+  /// |p_i - x_i| <= radius * w_i within the bounds (a fixed seed: the same probes in every
+  /// run). When a probe of a radius has at most 0.99 times the violation (sum) of x, the
+  /// solve restarts at the best probe of the smallest such radius (B = I, penalties reset;
+  /// counted in SlsqpSummary::restorations, recorded as IterationRecord::restoration); when
+  /// none has, the solve ends "infeasible" (x is a local minimum of the violation as far as
+  /// probed). With the restarts used up, a lower probe ends the solve "line_search_failed"
+  /// at x, saying so. 0: probe, never restart.
+  int max_restorations = 3;
   /// Magnitude beyond which a variable without a bound on that side counts as diverging,
   /// > 0: the solve ends "unbounded" when an accepted iterate exceeds it (or f < -this^2)
   /// while the objective keeps decreasing. Beyond ~1e15 steps of order 1 are lost in

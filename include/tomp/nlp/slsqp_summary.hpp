@@ -19,10 +19,13 @@ enum class SlsqpStatus {
   kConverged,           ///< mode 0: optimality and feasibility tests passed
   kIterationLimit,      ///< mode 9: max_iterations reached
   kLineSearchFailed,    ///< mode 8: no descent direction after repeated Hessian resets, at a
-                        ///< point that fails the KKT check
+                        ///< point that fails the KKT check; or a stationary point of the
+                        ///< violation that a probe showed is no local minimum, with the
+                        ///< restarts (SlsqpOptions::max_restorations) used up
   kInfeasible,          ///< the elastic QP at its largest penalty finds no step reducing the
-                        ///< violation: x is a stationary point of the violation above the
-                        ///< feasibility tolerance
+                        ///< violation and no probe around x has less violation: x is a local
+                        ///< minimum of the violation (as far as probed) above the feasibility
+                        ///< tolerance
   kQpIterationLimit,    ///< mode 3: NNLS iteration limit in the QP
   kSingularHessian,     ///< mode 5: singular E = D^1/2 L' in the QP even with B = I
   kSingularEqualities,  ///< mode 6: equality linearization singular and unrecoverable
@@ -48,6 +51,8 @@ struct SlsqpSummary {
   int hessian_resets = 0;                 ///< B = I resets, the initial one included
   int elastic_iterations = 0;             ///< iterations whose step came from the elastic QP
   int second_order_corrections = 0;       ///< corrected full steps tried (each one f/c evaluation)
+  int violation_probes = 0;  ///< f/c evaluations at probes of stationary points of the violation
+  int restorations = 0;      ///< restarts from such a probe (SlsqpOptions::max_restorations)
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< f at x
   /// max_j of |c_j| (equalities) and max(0, -c_j) (inequalities) at x (the max norm used
   /// throughout: records, feasibility_tolerance)
