@@ -10,6 +10,7 @@
 
 #include "interrupt.hpp"
 #include "tomp/nlp/minimize.hpp"
+#include "tomp/nlp/slsqp_options.hpp"
 #include "tomp/ocp/solve.hpp"
 #include "tomp/ocp/status.hpp"
 
@@ -18,8 +19,8 @@ namespace {
 
 /// The iteration log shared by both kinds of problem, so a user sees one format. A
 /// multistart's log has a first column naming the start of each line (its starts may run
-/// on several threads at once). An iteration whose step came from the elastic QP (the
-/// linearized constraints were inconsistent) ends with "elastic", as the library's own log.
+/// on several threads at once). A line ends with nlp::step_marker, as in the library's own
+/// log: "elastic" (the linearized constraints were inconsistent) or "restoration".
 class IterationLog {
  public:
   explicit IterationLog(std::ostream* out, bool multistart = false)
@@ -31,7 +32,7 @@ class IterationLog {
             double step,
             double kkt,
             double t,
-            bool elastic,
+            const char* marker,
             int start = 0) {
     if (out_ == nullptr) {
       return;
@@ -55,7 +56,7 @@ class IterationLog {
                          step,
                          kkt,
                          t,
-                         elastic ? " elastic" : "");
+                         marker);
     out_->flush();
   }
 
@@ -77,7 +78,7 @@ RunResult run_ocp(const loader::OcpFile& file, std::ostream* log, const IterateS
                 p.step_length,
                 p.kkt,
                 p.elapsed_seconds,
-                p.elastic,
+                nlp::step_marker(p.elastic, p.restoration),
                 p.start);
     if (sink && p.x.size() > 0) {
       sink(p.iteration, p.objective, p.x);
@@ -111,7 +112,7 @@ RunResult run_nlp(const loader::NlpFile& file, std::ostream* log, const IterateS
                 r.step_length,
                 r.kkt_measure,
                 elapsed.count(),
-                r.inconsistent_linearization);
+                nlp::step_marker(r.inconsistent_linearization, r.restoration));
     if (sink && r.x != nullptr) {
       sink(r.iteration, sign * r.objective, *r.x);
     }
@@ -146,8 +147,7 @@ std::string nlp_report(const loader::NlpFile& file, const nlp::SolverSummary& s,
   }
   out += fmt::format("iterations:               {}{}\n",
                      s.iterations,
-                     s.elastic_iterations > 0 ? fmt::format(" ({} elastic)", s.elastic_iterations)
-                                              : std::string());
+                     nlp::feasibility_counts(s.elastic_iterations, s.restorations));
   out += fmt::format("function evaluations:     {}\n",
                      s.function_evaluations + s.finite_difference_evaluations);
   out += fmt::format("gradient evaluations:     {}\n", s.gradient_evaluations);

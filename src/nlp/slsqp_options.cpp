@@ -3,6 +3,7 @@
 #include "tomp/nlp/slsqp_options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 
@@ -79,6 +80,20 @@ void SlsqpOptions::validate() const {
     message += errors[i];
   }
   throw InvalidArgument(message);
+}
+
+const char* step_marker(bool inconsistent_linearization, bool restoration) noexcept {
+  if (restoration) return " restoration";
+  return inconsistent_linearization ? " elastic" : "";
+}
+
+std::string feasibility_counts(int elastic_iterations, int restorations) {
+  std::vector<std::string> parts;
+  if (elastic_iterations > 0) parts.push_back(fmt::format("{} elastic", elastic_iterations));
+  if (restorations > 0) {
+    parts.push_back(fmt::format("{} restoration{}", restorations, restorations > 1 ? "s" : ""));
+  }
+  return parts.empty() ? std::string() : fmt::format(" ({})", fmt::join(parts, ", "));
 }
 
 }  // namespace tomp::nlp

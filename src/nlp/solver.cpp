@@ -152,6 +152,7 @@ SolverSummary summary_of(const SlsqpSummary& summary) {
   out.finite_difference_evaluations = summary.finite_difference_evaluations;
   out.hessian_resets = summary.hessian_resets;
   out.elastic_iterations = summary.elastic_iterations;
+  out.restorations = summary.restorations;
   out.objective = summary.objective;
   out.max_constraint_violation = summary.max_constraint_violation;
   out.kkt_measure = summary.kkt_measure;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "tomp/error.hpp"
+#include "tomp/nlp/slsqp_options.hpp"
 #include "tomp/ocp/status.hpp"
 
 namespace tomp::ocp {
@@ -166,10 +167,9 @@ std::string Solution::full_report() const {
                        c.values.size(),
                        control::to_string(c.order));
   }
-  out += fmt::format(
-      "iterations:               {}{}\n",
-      iterations,
-      elastic_iterations > 0 ? fmt::format(" ({} elastic)", elastic_iterations) : std::string());
+  out += fmt::format("iterations:               {}{}\n",
+                     iterations,
+                     nlp::feasibility_counts(elastic_iterations, restorations));
   out += fmt::format("function evaluations:     {}\n", function_evaluations);
   out += fmt::format("gradient evaluations:     {} ({})\n", gradient_evaluations, gradient_method);
   out += fmt::format("rhs evaluations:          {}\n", rhs_evaluations);

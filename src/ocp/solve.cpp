@@ -192,7 +192,8 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
         .step_length = record.step_length,
         .kkt = record.kkt_measure,
         .elapsed_seconds = seconds_since(start_time),
-        .elastic = record.inconsistent_linearization};
+        .elastic = record.inconsistent_linearization,
+        .restoration = record.restoration};
     solution.history.push_back(progress);
     if (options.log != nullptr) {
       if (progress.iteration == 1) {
@@ -211,7 +212,7 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
                                   progress.step_length,
                                   progress.kkt,
                                   progress.elapsed_seconds,
-                                  progress.elastic ? " elastic" : "");
+                                  nlp::step_marker(progress.elastic, progress.restoration));
     }
     if (!options.callback) {
       return nlp::CallbackAction::kContinue;
@@ -327,6 +328,7 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
   }
   solution.iterations = summary.iterations;
   solution.elastic_iterations = summary.elastic_iterations;
+  solution.restorations = summary.restorations;
   solution.kkt = summary.kkt_measure;
   // Without a final point (a start that could not be evaluated), the start clipped into the
   // bounds, where the solvers stopped.

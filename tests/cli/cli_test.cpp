@@ -107,6 +107,33 @@ TEST_F(Cli, IterationLogMarksElasticSteps) {
   EXPECT_NE(run.out.find(fmt::format("({} elastic)", elastic_lines)), std::string::npos) << run.out;
 }
 
+// The constant-control start theta = -1, t_B = 0.5 of the constrained brachistochrone
+// reaches a stationary point of the violation that is no minimum of it (docs/slsqp.md): the
+// restart from a probe is marked in the log and counted in the summary.
+TEST_F(Cli, IterationLogMarksRestorations) {
+  std::string text =
+      testing::read_file(fs::path(TOMP_SOURCE_DIR) / "examples/brachistochrone-constrained.toml");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"guess = 0.0, knots = 21", "guess = -1.0, knots = 21"},
+        {"tB = { guess = 2.0", "tB = { guess = 0.5"}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const auto run = tomp({"solve", write("constant.toml", text)});
+  EXPECT_EQ(run.status, 0) << run.err;
+  int restoration_lines = 0;
+  std::istringstream lines(run.err);
+  for (std::string line; std::getline(lines, line);) {
+    restoration_lines += line.ends_with(" restoration") ? 1 : 0;
+  }
+  EXPECT_GE(restoration_lines, 1) << run.err;
+  EXPECT_NE(run.out.find(fmt::format(
+                "{} restoration{})", restoration_lines, restoration_lines > 1 ? "s" : "")),
+            std::string::npos)
+      << run.out;
+}
+
 TEST_F(Cli, OcpJsonHasEveryFieldOfTheContract) {
   const auto json = path("r.json");
   const auto run =

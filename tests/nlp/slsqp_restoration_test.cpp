@@ -104,6 +104,18 @@ TEST(SlsqpRestoration, ALocalMinimumOfTheViolationStaysInfeasible) {
   EXPECT_NEAR(summary.max_constraint_violation, 1.0, 1e-8);
 }
 
+// The marks the iteration logs append, and the counts the summaries append.
+TEST(SlsqpRestoration, LogMarkersAndSummaryCounts) {
+  EXPECT_STREQ(tomp::nlp::step_marker(false, false), "");
+  EXPECT_STREQ(tomp::nlp::step_marker(true, false), " elastic");
+  EXPECT_STREQ(tomp::nlp::step_marker(false, true), " restoration");
+  EXPECT_STREQ(tomp::nlp::step_marker(true, true), " restoration");
+  EXPECT_EQ(tomp::nlp::feasibility_counts(0, 0), "");
+  EXPECT_EQ(tomp::nlp::feasibility_counts(3, 0), " (3 elastic)");
+  EXPECT_EQ(tomp::nlp::feasibility_counts(0, 1), " (1 restoration)");
+  EXPECT_EQ(tomp::nlp::feasibility_counts(10, 2), " (10 elastic, 2 restorations)");
+}
+
 TEST(SlsqpRestoration, BadRestorationLimitIsRejected) {
   EXPECT_FALSE(SlsqpOptions{.max_restorations = -1}.validation_errors().empty());
   EXPECT_TRUE(SlsqpOptions{.max_restorations = 0}.validation_errors().empty());

@@ -6,6 +6,8 @@
 // probes such a point and restarts from a probe with less violation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "examples/brachistochrone.hpp"
 
 namespace {
@@ -24,6 +26,10 @@ TEST_P(ConstantControlStart, DoesNotEndWithAFalseInfeasible) {
   // A local optimum: not below the global one, 1.7952 (Kraft 1994, Table 1).
   EXPECT_GE(solution.parameter("tB"), 1.7952 - 1e-4);
   EXPECT_NEAR(solution.trajectory.states(0, solution.trajectory.states.cols() - 1), 1.0, 1e-6);
+  // The restart is reported: counted, and marked in the history (and so in the log).
+  EXPECT_GE(solution.restorations, 1);
+  EXPECT_TRUE(std::ranges::any_of(solution.history, [](const auto& r) { return r.restoration; }));
+  EXPECT_NE(solution.full_report().find(" restoration"), std::string::npos);
 }
 
 INSTANTIATE_TEST_SUITE_P(Theta, ConstantControlStart, testing::Values(-1.0, -0.75));

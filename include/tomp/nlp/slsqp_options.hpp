@@ -34,6 +34,14 @@ struct IterationRecord {
   const Eigen::VectorXd* x = nullptr;
 };
 
+/// What the iteration logs (the library's and the command line's) append to the line of an
+/// iteration that was not an ordinary step: " restoration" or " elastic"; "" otherwise.
+const char* step_marker(bool inconsistent_linearization, bool restoration) noexcept;
+
+/// What the summaries append to the iteration count: " (3 elastic, 1 restoration)", the
+/// parts that are not 0; "" when both are.
+std::string feasibility_counts(int elastic_iterations, int restorations);
+
 /// Options of tomp::nlp::Slsqp and tomp::nlp::minimize. Every field has a default; change
 /// them with designated initializers, e.g. `SlsqpOptions{.accuracy = 1e-8}`.
 struct SlsqpOptions {

@@ -154,6 +154,9 @@ struct SolverSummary {
   int hessian_resets = 0;                 ///< SLSQP: B = I resets; IPOPT: 0
   /// Iterations spent on feasibility: SLSQP's elastic-QP steps, IPOPT's restoration phase.
   int elastic_iterations = 0;
+  /// SLSQP: restarts from a probe with less violation than a stationary point of the
+  /// violation (SlsqpOptions::max_restorations); IPOPT: 0.
+  int restorations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< f at x
   /// max_j of |c_j| (equalities) and max(0, -c_j) (inequalities) at x, computed from c(x)
   /// whatever the backend.

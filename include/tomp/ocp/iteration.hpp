@@ -22,6 +22,9 @@ struct IterationProgress {
   /// The linearized constraints were inconsistent: the step came from the elastic QP
   /// (marked "elastic" in the log).
   bool elastic = false;
+  /// The solve restarted here, from a probe with less violation than the stationary point of
+  /// the violation it left (nlp::SlsqpOptions::max_restorations; marked "restoration").
+  bool restoration = false;
   /// Multistart (SolveOptions::starts > 1): the start this iterate belongs to, 1-based (the
   /// starts may run on several threads, so their iterates interleave); 0 for a single solve.
   int start = 0;

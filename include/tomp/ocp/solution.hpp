@@ -165,6 +165,9 @@ struct Solution {
   std::string gradient_method;                                      ///< the gradient method used
   std::vector<IterationRecord> history;  ///< one record per SLSQP iteration
   int elastic_iterations = 0;            ///< iterations whose step came from the elastic QP
+  /// Restarts from a probe with less violation than a stationary point of the violation
+  /// (nlp::SlsqpOptions::max_restorations).
+  int restorations = 0;
 
   /// Multistart (SolveOptions::starts > 1): the end point of every start that ran, in the
   /// order of the starts; the fields above are those of the best one (`best_start`), except
