@@ -33,6 +33,15 @@ class Cli : public ::testing::Test {
     return path(name);
   }
   static Json json_of(const std::string& file) { return Json::parse(testing::read_file(file)); }
+  // The lines of an iteration log that end with a step marker (nlp::step_marker).
+  static int lines_ending_with(const std::string& log, const std::string& marker) {
+    int count = 0;
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);) {
+      count += line.ends_with(marker) ? 1 : 0;
+    }
+    return count;
+  }
 
   fs::path scratch_;
 };
@@ -98,11 +107,7 @@ TEST_F(Cli, IterationLogOnStderrSummaryOnStdout) {
 TEST_F(Cli, IterationLogMarksElasticSteps) {
   const auto run = tomp({"solve", "tests/data/robustness/R2a-differential-drive-parking.toml"});
   EXPECT_EQ(run.status, 0) << run.err;
-  int elastic_lines = 0;
-  std::istringstream lines(run.err);
-  for (std::string line; std::getline(lines, line);) {
-    elastic_lines += line.ends_with(" elastic") ? 1 : 0;
-  }
+  const int elastic_lines = lines_ending_with(run.err, " elastic");
   EXPECT_GE(elastic_lines, 1) << run.err;
   EXPECT_NE(run.out.find(fmt::format("({} elastic)", elastic_lines)), std::string::npos) << run.out;
 }
@@ -122,11 +127,7 @@ TEST_F(Cli, IterationLogMarksRestorations) {
   }
   const auto run = tomp({"solve", write("constant.toml", text)});
   EXPECT_EQ(run.status, 0) << run.err;
-  int restoration_lines = 0;
-  std::istringstream lines(run.err);
-  for (std::string line; std::getline(lines, line);) {
-    restoration_lines += line.ends_with(" restoration") ? 1 : 0;
-  }
+  const int restoration_lines = lines_ending_with(run.err, " restoration");
   EXPECT_GE(restoration_lines, 1) << run.err;
   EXPECT_NE(run.out.find(fmt::format(
                 "{} restoration{})", restoration_lines, restoration_lines > 1 ? "s" : "")),
