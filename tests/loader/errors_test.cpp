@@ -166,7 +166,8 @@ std::string error_of(const std::string& text,
   return "no error";
 }
 
-// The dynamics, objective, state, control and parameter lines of kOcp that the cases edit.
+// The lines of kOcp (dynamics, objective, state, control, parameter) and of kNlp (objective)
+// that many cases edit.
 constexpr const char* kDynamics = R"t(x = "u")t";
 constexpr const char* kLagrange = R"t(lagrange = "u^2")t";
 constexpr const char* kState = "x = { initial = 0.0 }";
