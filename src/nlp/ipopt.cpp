@@ -194,11 +194,40 @@ class Adapter final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(
-      Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index n,
+                          bool init_x,
+                          Number* x,
+                          bool init_z,
+                          Number* z_l,
+                          Number* z_u,
+                          Index m,
+                          bool init_lambda,
+                          Number* lambda) override {
+    // A continuation (continue_from_final) starts at the last final point with its
+    // multipliers; the first solve at the start point, multipliers IPOPT's own.
     if (init_x) std::copy_n(x0_.data(), n, x);
+    if (init_z) {
+      if (!warm_) return false;
+      std::copy_n(z_lower_.data(), n, z_l);
+      std::copy_n(z_upper_.data(), n, z_u);
+    }
+    if (init_lambda) {
+      if (!warm_) return false;
+      std::copy_n(lambda_.data(), m, lambda);
+    }
     return true;
   }
+
+  /// The next OptimizeTNLP starts at the last final point, with IPOPT's multipliers there.
+  /// `iterations`: those of the solves so far (the records' numbering goes on).
+  void continue_from_final(int iterations) {
+    x0_ = x_final_;
+    warm_ = true;
+    iteration_offset_ = iterations;
+  }
+
+  /// IPOPT's barrier parameter at the last final point (NaN before one).
+  double final_mu() const noexcept { return final_mu_; }
 
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
     return guarded([&] {
@@ -278,15 +307,19 @@ class Adapter final : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn,
                          Index n,
                          const Number* x,
-                         const Number*,
-                         const Number*,
+                         const Number* z_l,
+                         const Number* z_u,
                          Index m,
                          const Number*,
                          const Number* lambda,
                          Number,
-                         const Ipopt::IpoptData*,
+                         const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities*) override {
     x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    z_lower_ = Eigen::Map<const Eigen::VectorXd>(z_l, n);
+    z_upper_ = Eigen::Map<const Eigen::VectorXd>(z_u, n);
+    lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    final_mu_ = ip_data != nullptr ? ip_data->curr_mu() : kNaN;
     // IPOPT's Lagrangian is f + lambda' c; SLSQP's (and ours) f - r' c.
     multipliers_ = -Eigen::Map<const Eigen::VectorXd>(lambda, m);
   }
@@ -309,7 +342,7 @@ class Adapter final : public Ipopt::TNLP {
     if (restoration) ++restoration_iterations_;
     return guarded([&] {
       IterationRecord record;
-      record.iteration = iter;
+      record.iteration = iter + iteration_offset_;
       record.step_length = alpha_pr;
       record.kkt_measure = inf_du;
       record.line_search_trials = ls_trials;
@@ -337,7 +370,9 @@ class Adapter final : public Ipopt::TNLP {
     summary.multipliers = multipliers_.size() == m_ ? multipliers_ : Eigen::VectorXd();
     summary.start_point_clipped = start_point_clipped_;
     summary.elastic_iterations = restoration_iterations_;
-    summary.records = std::move(records_);
+    // Appended: a continuation's records follow those of the solves before it.
+    summary.records.insert(summary.records.end(), records_.begin(), records_.end());
+    records_.clear();
     if (!functions_at(x_final_.data(), n_)) return;
     summary.objective = f_;
     summary.max_constraint_violation = max_violation(c_, meq_);
@@ -455,6 +490,11 @@ class Adapter final : public Ipopt::TNLP {
   int restoration_iterations_ = 0;
   std::vector<IterationRecord> records_;
   Eigen::VectorXd x_final_, multipliers_;
+  // IPOPT's own multipliers at the final point (its signs), for a continuation.
+  Eigen::VectorXd z_lower_, z_upper_, lambda_;
+  double final_mu_ = kNaN;
+  bool warm_ = false;
+  Index iteration_offset_ = 0;
   std::exception_ptr error_;
 };
 
@@ -470,6 +510,9 @@ class IpoptSolver final : public Solver {
     if (options_.ipopt.limited_memory_history < 1)
       throw InvalidArgument(fmt::format("ipopt.limited_memory_history: {}, expected >= 1",
                                         options_.ipopt.limited_memory_history));
+    if (options_.ipopt.continuations < 0)
+      throw InvalidArgument(
+          fmt::format("ipopt.continuations: {}, expected >= 0", options_.ipopt.continuations));
   }
 
   NlpSolver kind() const noexcept override { return NlpSolver::kIpopt; }
@@ -500,32 +543,30 @@ class IpoptSolver final : public Solver {
           fmt::format("IPOPT: initialization failed ({})", ipopt_outcome(status).name));
     auto* adapter = new Adapter(problem, structure, x0, options_);
     const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = adapter;  // owns it (intrusive count)
-    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(tnlp);
-    const IpoptOutcome outcome = ipopt_outcome(status);
-    if (outcome.kind == IpoptOutcomeKind::kRethrow && adapter->error())
-      std::rethrow_exception(adapter->error());
-    if (outcome.kind == IpoptOutcomeKind::kContractError)
-      throw InvalidArgument(
-          fmt::format("IPOPT rejected the problem or an option ({})", outcome.name));
-
     SolverSummary summary;
     summary.solver = NlpSolver::kIpopt;
-    summary.backend_status = std::string(outcome.name);
-    summary.status = outcome.status;
-    summary.message = fmt::format("IPOPT: {}", outcome.name);
-    if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
-      summary.iterations = stats->IterationCount();
-    adapter->final_values(summary);
-    summary.function_evaluations = adapter->function_evaluations();
-    summary.gradient_evaluations = adapter->gradient_evaluations();
-    summary.finite_difference_evaluations = adapter->fd_evaluations();
-    // tomp's own test (the one SLSQP's "converged" means) decides whenever IPOPT stopped at
-    // a point it deems optimal: after its own test passed, and after an acceptable-level stop
-    // (progress stalled within the acceptable_* tolerances, as SLSQP stops when f and x no
-    // longer change): that point is converged exactly when it passes tomp's KKT and
-    // feasibility checks, as a point of SLSQP's would.
-    const bool acceptable = status == Ipopt::Solved_To_Acceptable_Level;
-    if (summary.status == SolverStatus::kConverged || acceptable) {
+    summary.iterations = 0;
+    for (int continuation = 0;; ++continuation) {
+      const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(tnlp);
+      const IpoptOutcome outcome = ipopt_outcome(status);
+      if (outcome.kind == IpoptOutcomeKind::kRethrow && adapter->error())
+        std::rethrow_exception(adapter->error());
+      if (outcome.kind == IpoptOutcomeKind::kContractError)
+        throw InvalidArgument(
+            fmt::format("IPOPT rejected the problem or an option ({})", outcome.name));
+      summary.backend_status = std::string(outcome.name);
+      summary.status = outcome.status;
+      summary.message = fmt::format("IPOPT: {}", outcome.name);
+      if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
+        summary.iterations += stats->IterationCount();
+      adapter->final_values(summary);
+      // tomp's own test (the one SLSQP's "converged" means) decides whenever IPOPT stopped at
+      // a point it deems optimal: after its own test passed, and after an acceptable-level
+      // stop (progress stalled within the acceptable_* tolerances, as SLSQP stops when f and
+      // x no longer change): that point is converged exactly when it passes tomp's KKT and
+      // feasibility checks, as a point of SLSQP's would.
+      const bool acceptable = status == Ipopt::Solved_To_Acceptable_Level;
+      if (summary.status != SolverStatus::kConverged && !acceptable) break;
       const bool passes =
           summary.max_constraint_violation <= options_.common.feasibility_tolerance &&
           summary.kkt_measure <= options_.common.kkt_tolerance;
@@ -537,14 +578,35 @@ class IpoptSolver final : public Solver {
           options_.common.feasibility_tolerance,
           summary.kkt_measure,
           options_.common.kkt_tolerance);
-      if (acceptable && passes) {
+      const std::string continued = continuation == 0 ? std::string()
+                                                      : fmt::format(" (after {} continuation{})",
+                                                                    continuation,
+                                                                    continuation == 1 ? "" : "s");
+      if (passes) {
         summary.status = SolverStatus::kConverged;
-        summary.message = "IPOPT: Solved_To_Acceptable_Level, and " + check;
-      } else if (!acceptable && !passes) {
-        summary.status = SolverStatus::kLineSearchFailed;
-        summary.message = "IPOPT: Solve_Succeeded, but " + check;
+        summary.message = fmt::format("IPOPT: {}{}, and {}", outcome.name, continued, check);
+        break;
       }
+      summary.status = SolverStatus::kLineSearchFailed;
+      summary.message = fmt::format("IPOPT: {}{}, but {}", outcome.name, continued, check);
+      const int remaining = options_.common.max_iterations - summary.iterations;
+      const double mu = adapter->final_mu();
+      if (continuation >= options_.ipopt.continuations || remaining < 1 || !std::isfinite(mu) ||
+          !std::isfinite(summary.kkt_measure))
+        break;
+      // IPOPT's tests hold, tomp's does not: typically variables a distance d from an active
+      // bound with bound multiplier z, d z ~ mu (IPOPT's complementarity, small), where
+      // tomp's projected gradient sees min(d, z) ~ sqrt(mu). That measure shrinks like
+      // sqrt(mu): the continuation takes mu and IPOPT's tolerances down by the square of
+      // the ratio still missing (at least 100x), from the point and its multipliers.
+      const double ratio = options_.common.kkt_tolerance / summary.kkt_measure;
+      const double factor = std::min(1e-2, 0.1 * ratio * ratio);
+      continue_configuration(*app, remaining, factor, factor * mu);
+      adapter->continue_from_final(summary.iterations);
     }
+    summary.function_evaluations = adapter->function_evaluations();
+    summary.gradient_evaluations = adapter->gradient_evaluations();
+    summary.finite_difference_evaluations = adapter->fd_evaluations();
     summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return summary;
   }
@@ -611,6 +673,34 @@ class IpoptSolver final : public Solver {
     for (const auto& [name, value] : options_.ipopt.string_options) set_string(name, value);
     for (const auto& [name, value] : options_.ipopt.numeric_options) set_number(name, value);
     for (const auto& [name, value] : options_.ipopt.integer_options) set_integer(name, value);
+  }
+
+  // The options of a continuation: IPOPT's warm start (the point and multipliers as given,
+  // pushed from the bounds by no more than the barrier allows), the smaller mu and tolerances,
+  // the iterations left. IPOPT's tolerances (as configured, overrides included) times `factor`.
+  static void continue_configuration(Ipopt::IpoptApplication& app,
+                                     int max_iterations,
+                                     double factor,
+                                     double mu) {
+    auto& list = *app.Options();
+    double tol = 0.0, dual_tol = 0.0, compl_tol = 0.0;
+    const double push = std::max(mu, std::numeric_limits<double>::min());
+    const bool ok = list.GetNumericValue("tol", tol, "") &&
+                    list.GetNumericValue("dual_inf_tol", dual_tol, "") &&
+                    list.GetNumericValue("compl_inf_tol", compl_tol, "") &&
+                    list.SetStringValue("warm_start_init_point", "yes") &&
+                    list.SetNumericValue("warm_start_bound_push", push) &&
+                    list.SetNumericValue("warm_start_bound_frac", push) &&
+                    list.SetNumericValue("warm_start_slack_bound_push", push) &&
+                    list.SetNumericValue("warm_start_slack_bound_frac", push) &&
+                    list.SetNumericValue("warm_start_mult_bound_push", push) &&
+                    list.SetNumericValue("mu_init", push) &&
+                    list.SetNumericValue("mu_min", std::min(push, 1e-11)) &&
+                    list.SetNumericValue("tol", factor * tol) &&
+                    list.SetNumericValue("dual_inf_tol", factor * dual_tol) &&
+                    list.SetNumericValue("compl_inf_tol", factor * compl_tol) &&
+                    list.SetIntegerValue("max_iter", max_iterations);
+    if (!ok) throw InvalidArgument("IPOPT rejected the options of a continuation");
   }
 
   SolverOptions options_;

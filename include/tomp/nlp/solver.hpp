@@ -119,6 +119,14 @@ struct IpoptOptions {
   std::string linear_solver = "mumps";
   /// IPOPT's mu_strategy: "monotone" (IPOPT's default) or "adaptive".
   std::string mu_strategy = "monotone";
+  /// Continuations, >= 0, when IPOPT stops at a point it deems optimal (Solve_Succeeded or
+  /// Solved_To_Acceptable_Level) that fails tomp's KKT or feasibility check: IPOPT runs again
+  /// from that point with its multipliers (warm start), a smaller barrier parameter and
+  /// tolerances tightened by at least 100x, within the iterations left. Why: near active
+  /// bounds IPOPT's complementarity d z ~ mu is small while tomp's projected gradient sees
+  /// min(d, z) ~ sqrt(mu) (Manutec r3: 3e-4 against 1e-4). The status is converged only when
+  /// tomp's check passes; the iterations of every run count (docs/nlp.md).
+  int continuations = 2;
   /// Further IPOPT options by name, applied after everything else (they override the mapped
   /// ones). A name or value IPOPT rejects makes the solve throw tomp::InvalidArgument.
   std::vector<std::pair<std::string, std::string>> string_options{};
