@@ -375,13 +375,62 @@ TEST_F(Ipopt, ASuccessThatFailsTompsKktCheckIsNotConverged) {
     a.setOnes();
     return true;
   };
-  const auto summary = tomp::nlp::minimize(problem, V::Zero(3), ipopt_options());
+  // Without continuations (below: they find other multipliers).
+  auto options = ipopt_options();
+  options.ipopt.continuations = 0;
+  const auto summary = tomp::nlp::minimize(problem, V::Zero(3), options);
   EXPECT_EQ(summary.backend_status, "Solve_Succeeded");
   EXPECT_EQ(summary.status, SolverStatus::kLineSearchFailed);
   EXPECT_GT(summary.kkt_measure, tomp::nlp::SlsqpOptions{}.kkt_tolerance);
   EXPECT_THAT(summary.message, ::testing::HasSubstr("tomp's check fails"));
   const auto slsqp = tomp::nlp::minimize(problem, V::Zero(3), SolverOptions{});
   EXPECT_EQ(slsqp.status, SolverStatus::kConverged) << slsqp.message;
+}
+
+// min sum_i w_i x_i + x_i^2 / 2 with 0 <= x_i <= 1 and small weights w_i: at IPOPT's final barrier
+// parameter mu each x_i stays d_i ~ mu / w_i from its bound with bound multiplier z_i = w_i, so
+// IPOPT's complementarity d z ~ mu passes its tests while tomp's projected gradient sees
+// min(d_i, z_i), large when both are ~ sqrt(mu): badly scaled weights.
+NlpProblem small_weights() {
+  constexpr int n = 8;
+  NlpProblem problem{n, 0, 0, V::Zero(n), V::Ones(n), {}, {}};
+  const V w = V::LinSpaced(n, 1e-4, 3e-3);
+  problem.functions = [w](const V& x, double& f, V&) {
+    f = w.dot(x) + 0.5 * x.squaredNorm();
+    return true;
+  };
+  problem.gradients = [w](const V& x, V& g, M&) {
+    g = w + x;
+    return true;
+  };
+  return problem;
+}
+
+TEST_F(Ipopt, ASuccessFailingTompsCheckIsContinuedFromItsPoint) {
+  auto options = ipopt_options();
+  options.common.accuracy = 1e-6;
+  options.ipopt.continuations = 0;
+  const auto once = tomp::nlp::minimize(small_weights(), V::Constant(8, 0.5), options);
+  ASSERT_EQ(once.backend_status, "Solve_Succeeded") << once.kkt_measure;
+  ASSERT_GT(once.kkt_measure, options.common.kkt_tolerance)
+      << "the case the test is about: " << once.message;
+  EXPECT_EQ(once.status, SolverStatus::kLineSearchFailed);
+  options.ipopt.continuations = 2;
+  const auto continued = tomp::nlp::minimize(small_weights(), V::Constant(8, 0.5), options);
+  EXPECT_EQ(continued.backend_status, "Solve_Succeeded");
+  EXPECT_EQ(continued.status, SolverStatus::kConverged) << continued.message;
+  EXPECT_LE(continued.kkt_measure, options.common.kkt_tolerance);
+  EXPECT_THAT(continued.message, ::testing::HasSubstr("continuation"));
+  // Every run's iterations count, numbered on in the records.
+  EXPECT_GT(continued.iterations, once.iterations);
+  ASSERT_EQ(continued.records.size(), static_cast<std::size_t>(continued.iterations));
+  for (std::size_t k = 0; k < continued.records.size(); ++k)
+    EXPECT_EQ(continued.records[k].iteration, static_cast<int>(k) + 1);
+  // The continuations stay within max_iterations: none is left after the first run.
+  options.common.max_iterations = once.iterations;
+  const auto capped = tomp::nlp::minimize(small_weights(), V::Constant(8, 0.5), options);
+  EXPECT_EQ(capped.iterations, once.iterations);
+  EXPECT_EQ(capped.status, SolverStatus::kLineSearchFailed);
 }
 
 TEST_F(Ipopt, AnAcceptableLevelFailingTompsCheckIsNotConverged) {
@@ -391,10 +440,17 @@ TEST_F(Ipopt, AnAcceptableLevelFailingTompsCheckIsNotConverged) {
   options.common.accuracy = 1e-300;
   options.ipopt.numeric_options = {{"acceptable_tol", 1e3}, {"acceptable_compl_inf_tol", 1e3}};
   options.ipopt.integer_options = {{"acceptable_iter", 1}};
+  options.ipopt.continuations = 0;
   const auto summary = tomp::nlp::minimize(hs71(), kHs71Start, options);
   EXPECT_EQ(summary.backend_status, "Solved_To_Acceptable_Level");
   EXPECT_GT(summary.kkt_measure, options.common.kkt_tolerance);
   EXPECT_EQ(summary.status, SolverStatus::kLineSearchFailed);
+  // Continued from that point (the same loose acceptable level) until tomp's check passes.
+  options.ipopt.continuations = 2;
+  const auto continued = tomp::nlp::minimize(hs71(), kHs71Start, options);
+  EXPECT_LE(continued.kkt_measure, options.common.kkt_tolerance);
+  EXPECT_EQ(continued.status, SolverStatus::kConverged) << continued.message;
+  EXPECT_GT(continued.iterations, summary.iterations);
 }
 
 TEST_F(Ipopt, AnAcceptableLevelPassingTompsCheckIsConverged) {
@@ -451,6 +507,9 @@ TEST_F(Ipopt, RejectsBadOptionsAndProblems) {
   EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
   options = ipopt_options();
   options.ipopt.mumps_mem_percent = -1;
+  EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
+  options = ipopt_options();
+  options.ipopt.continuations = -1;
   EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
   NlpProblem bad = hs71();
   bad.lower(0) = 6.0;
