@@ -566,7 +566,14 @@ class IpoptSolver final : public Solver {
       // x no longer change): that point is converged exactly when it passes tomp's KKT and
       // feasibility checks, as a point of SLSQP's would.
       const bool acceptable = status == Ipopt::Solved_To_Acceptable_Level;
-      if (summary.status != SolverStatus::kConverged && !acceptable) break;
+      if (summary.status != SolverStatus::kConverged && !acceptable) {
+        // The point is the continuation's: say where it came from.
+        if (continuation > 0)
+          summary.message += fmt::format(
+              " (in continuation {}, from a point IPOPT deemed optimal that failed tomp's check)",
+              continuation);
+        break;
+      }
       const bool passes =
           summary.max_constraint_violation <= options_.common.feasibility_tolerance &&
           summary.kkt_measure <= options_.common.kkt_tolerance;
