@@ -98,6 +98,8 @@ Slsqp::Slsqp(int num_variables,
     if (std::isfinite(upper_(i)) || boxed) ++num_upper_;
   }
   step_bound_.setConstant(n_, kInf);
+  qp_.set_max_iterations(options_.nnls_max_iterations);
+  qp_.set_rank_tolerance(options_.dependency_tolerance);
   lsei_.set_max_iterations(options_.nnls_max_iterations);
   lsei_.set_rank_tolerance(options_.dependency_tolerance);
 
@@ -141,6 +143,7 @@ Request Slsqp::start(const Eigen::VectorXd& x0) {
   summary_.start_point_clipped = (x_.array() != x0.array()).any();
   xk_ = x_;
   functions_set_ = gradients_set_ = false;
+  qp_.reset();  // a solve does not depend on what the object solved before
   phase_ = Phase::kStart;
   request_ = Request::kEvaluateAll;
   return request_;
@@ -308,15 +311,17 @@ void Slsqp::fill_factor(Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::VectorX
 LsqStatus Slsqp::solve_lsq() {
   // Builds min ||E d - F|| s.t. C d = dc, G d >= h from B = L D L', the linearized
   // constraints (scaled rows) and the bounds.
-  e_.setZero();
+  // fill_factor writes the upper triangle; the strict lower one stays zero from the
+  // constructor.
   fill_factor(e_, fvec_);
   for (Eigen::Index j = 0; j < meq_; ++j) {
     const double sc = row_scale_(j);
     cmat_.row(j) = sc * a_.row(j);
     dvec_(j) = -sc * c_(j);
   }
+  // The general rows are overwritten whole; the bound rows have one nonzero each.
   Eigen::Index row = 0;
-  gmat_.setZero();
+  gmat_.bottomRows(gmat_.rows() - (m_ - meq_)).setZero();
   for (Eigen::Index j = meq_; j < m_; ++j, ++row) {
     const double sc = row_scale_(j);
     gmat_.row(row) = sc * a_.row(j);
@@ -337,7 +342,7 @@ LsqStatus Slsqp::solve_lsq() {
     }
   }
   const LsqStatus status =
-      lsei_.solve(e_, fvec_, cmat_, dvec_, gmat_.topRows(row), hvec_.head(row), sol_, lambda_);
+      qp_.solve(e_, fvec_, cmat_, dvec_, gmat_.topRows(row), hvec_.head(row), sol_, lambda_);
   if (status != LsqStatus::kOk) return status;
   // Multipliers of the unscaled constraints (bound multipliers are discarded).
   for (Eigen::Index j = 0; j < m_; ++j) {

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "tomp/ad/scalar.hpp"
 #include "tomp/assert.hpp"
@@ -56,6 +57,21 @@ T time_of(const TimeDefinition& time, const ModelVector<T>& parameters, const ch
     return T(time.value);
   }
   return call_model(kind, nullptr, [&] { return time.function.get<T>()(parameters); });
+}
+
+// Fills dz's values with the marker. A dual's derivatives are left as they are: the check
+// reads values only, and a write replaces a whole entry (17 doubles for a Dual<16>, the
+// cost of a full fill on every right-hand side).
+template <class T>
+void mark_unwritten(ModelVector<T>& dz) {
+  const double marker = std::bit_cast<double>(kUnwrittenBits);
+  for (Eigen::Index i = 0; i < dz.size(); ++i) {
+    if constexpr (std::is_same_v<T, double>) {
+      dz.coeffRef(i) = marker;
+    } else {
+      dz.coeffRef(i).set_value(marker);
+    }
+  }
 }
 
 template <class T>
@@ -138,7 +154,7 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
     u_work_[static_cast<Eigen::Index>(c)] = controls_[c].value_in_interval(intervals[c], s);
   }
   z_work_ = y.head(num_states_);
-  dz_work_.setConstant(T(std::bit_cast<double>(kUnwrittenBits)));
+  mark_unwritten(dz_work_);
   call_model("dynamics", nullptr, [&] {
     problem.dynamics().template get<T>()(t_work_, z_work_, u_work_, parameters_, dz_work_);
   });

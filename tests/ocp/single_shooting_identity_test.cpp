@@ -5,7 +5,9 @@
 // (TOMP_RECORD_SINGLE_SHOOTING=<file> rewrites it; only for a deliberate change of results:
 // it was rewritten since for the trust box on free times and SLSQP's second-order
 // correction, and for SLSQP's sizing of B (SlsqpOptions::self_scaling), which change the
-// iterates by design).
+// iterates by design; and for the QP on a screened working set of inequality rows
+// (linalg::ScreenedLseiSolver), which changes them by rounding only: every iteration count
+// stayed, x moved by <= 4e-13 (6e-8 with forward differences)).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

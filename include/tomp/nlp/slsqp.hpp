@@ -33,6 +33,7 @@
 #include <cstdint>
 
 #include "tomp/linalg/lsei.hpp"
+#include "tomp/linalg/screened_lsei.hpp"
 #include "tomp/nlp/slsqp_options.hpp"
 #include "tomp/nlp/slsqp_summary.hpp"
 
@@ -179,7 +180,8 @@ class Slsqp {
   std::chrono::steady_clock::time_point start_time_;
 
   // LSQ workspace, sized in the constructor (the elastic part on first use).
-  linalg::LseiSolver lsei_;
+  linalg::ScreenedLseiSolver qp_;  // the QP subproblem: bound and far rows screened
+  linalg::LseiSolver lsei_;        // the elastic QP
   Eigen::MatrixXd e_, cmat_, gmat_;
   Eigen::VectorXd fvec_, dvec_, hvec_, sol_, lambda_, row_scale_, work_, work2_, q_, lq_;
   Eigen::MatrixXd elastic_e_, elastic_g_, elastic_c_;

@@ -369,12 +369,21 @@ class Integrator {
     }
   }
 
-  // One call of the user's right-hand side. dy is filled with NaN first: an entry the rhs
-  // forgets to write is then a non-finite derivative (a status), never the stale value of an
-  // earlier stage that would integrate silently wrong.
+  // One call of the user's right-hand side. dy's values are set to NaN first: an entry the
+  // rhs forgets to write is then a non-finite derivative (a status), never the stale value of
+  // an earlier stage that would integrate silently wrong. The derivatives of a scalar with
+  // set_value (tomp's duals) are left: every check reads values, and a write replaces the
+  // whole entry.
   template <class Rhs>
   void evaluate(Rhs& rhs, double t, const State& y, State& dy) {
-    dy.setConstant(Scalar(std::numeric_limits<double>::quiet_NaN()));
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    for (Eigen::Index i = 0; i < dy.size(); ++i) {
+      if constexpr (requires(Scalar & v) { v.set_value(kNaN); }) {
+        dy[i].set_value(kNaN);
+      } else {
+        dy[i] = Scalar(kNaN);
+      }
+    }
     rhs(t, y, dy);
     if (dy.size() != n_) {
       throw InvalidArgument("Integrator: the right-hand side resized dy to " +
