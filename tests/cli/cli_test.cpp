@@ -455,6 +455,16 @@ TEST_F(Cli, BenchOfTheOcpFilesPassesAllButTheKnownFailures) {
   EXPECT_EQ(run.status, kKnownFailures.empty() ? 0 : 1);
 }
 
+// The reproducers of the failure classes (tests/data/robustness, one file per class 1, 2, 3
+// and 5; class 4 is in tests/ocp/robustness_test.cpp): each converges to its reference.
+// R3 (class 3, the crawl along a long active state bound) has the least margin: 4.75e-5
+// against its 5e-5 (docs/slsqp.md, Benchmarks).
+TEST_F(Cli, BenchOfTheRobustnessReproducersPassesAll) {
+  const auto run = tomp({"bench", "tests/data/robustness"});
+  EXPECT_EQ(run.status, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("5 of 5 within tolerance"), std::string::npos) << run.out;
+}
+
 TEST_F(Cli, BenchCountsBetterThanTheReferenceAsAPass) {
   // A reference set worse than the optimum (1.7725 for the brachistochrone): better, passes.
   auto text = testing::read_file(fs::path(TOMP_SOURCE_DIR) / "examples/brachistochrone.toml");
