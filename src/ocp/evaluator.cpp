@@ -35,6 +35,10 @@ Evaluator::Evaluator(const Transcription& transcription,
           std::make_unique<Simulator<GradientDual>>(transcription, options, options.ode_tolerance));
     }
   }
+  in_mayer_.assign(static_cast<std::size_t>(transcription.num_variables()), 0);
+  for (const int j : transcription.mayer_variables()) {
+    in_mayer_[static_cast<std::size_t>(j)] = 1;
+  }
   for (int i = 0; i < threads; ++i) {
     perturbed_.push_back(
         std::make_unique<Simulator<double>>(transcription, options, options.ode_tolerance));
@@ -130,11 +134,13 @@ bool Evaluator::lagrangian_gradient(double sigma,
                                     const Eigen::VectorXd& weights,
                                     const JacobianColumns& jacobian,
                                     Eigen::VectorXd& gradient,
-                                    std::span<const int> directions) {
-  const bool cached = sparse_pattern_ == &jacobian && sparse_x_ == nominal_x_;
+                                    std::span<const int> directions,
+                                    const Base* base) {
+  const bool cached = base == nullptr && sparse_pattern_ == &jacobian && sparse_x_ == nominal_x_;
   if (!cached) {
     work_values_.resize(static_cast<Eigen::Index>(jacobian.rows.size()));
-    if (!exact_gradients(work_g_, nullptr, &jacobian, &work_values_, directions)) return false;
+    if (!exact_gradients(work_g_, nullptr, &jacobian, &work_values_, directions, base))
+      return false;
   }
   const Eigen::VectorXd& g = cached ? sparse_g_ : work_g_;
   const Eigen::VectorXd& values = cached ? sparse_values_ : work_values_;
@@ -160,7 +166,6 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
   if (!ensure_nominal(x) || !lagrangian_gradient(sigma, weights, jacobian, base_gradient_)) {
     return false;
   }
-  const std::vector<double> steps = steps_;  // x's steps, replayed by every perturbed run
   const int n = tr.num_variables();
   // Forward steps of about sqrt(eps) relative (the differences' error is O(step) times the
   // third derivatives, their rounding O(eps / step)), away from an upper bound.
@@ -183,19 +188,26 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
     list.erase(std::unique(list.begin(), list.end()), list.end());
   }
   values.resize(static_cast<Eigen::Index>(coloring.rows.size()));
-  bool ok = true;
-  for (std::size_t group = 0; group < coloring.groups.size() && ok; ++group) {
-    Eigen::VectorXd perturbed = x;
-    for (const int j : coloring.groups[group]) perturbed[j] += step[j];
-    const auto status = nominal_.run(tr.to_physical(perturbed), &steps);
+  // The perturbed runs replay x's steps and integrate only the parts of the trajectory the
+  // group's variables move (the rest is x's nominal run, which stays as it is: the next
+  // evaluation at x needs no new simulation); each is the base of its group's gradient.
+  Simulator<double>& simulator = *perturbed_.front();
+  Eigen::VectorXd perturbed = x;
+  const Base base{&perturbed, &simulator};
+  for (std::size_t group = 0; group < coloring.groups.size(); ++group) {
+    const auto& members = coloring.groups[group];
+    perturbed = x;
+    for (const int j : members) perturbed[j] += step[j];
+    const auto status =
+        simulator.run_from(tr.to_physical(perturbed), steps_, plan_for(members), nominal_);
     if (!status.ok) {
       message_ = "Hessian: " + status.message;
-      ok = false;
-      break;
+      return false;
     }
-    // The perturbed run is the nominal one of its gradient (Simulator::run_from).
-    nominal_x_ = perturbed;
-    ok = lagrangian_gradient(sigma, weights, jacobian, perturbed_gradient_, components[group]);
+    if (!lagrangian_gradient(
+            sigma, weights, jacobian, perturbed_gradient_, components[group], &base)) {
+      return false;
+    }
     for (const int k : entries[group]) {
       const auto e = static_cast<std::size_t>(k);
       values[k] = (perturbed_gradient_[coloring.entry_component[e]] -
@@ -203,10 +215,7 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
                   step[coloring.entry_step[e]];
     }
   }
-  // The nominal simulator no longer holds x's run: the next evaluation repeats it.
-  nominal_valid_ = false;
-  sparse_pattern_ = nullptr;
-  return ok;
+  return true;
 }
 
 bool Evaluator::central_gradients(const Eigen::VectorXd& x,
@@ -235,17 +244,91 @@ RunPlan Evaluator::plan_for(std::span<const int> variables) const {
   return plan;
 }
 
+const Evaluator::Lanes& Evaluator::lanes_for(const std::vector<int>& order,
+                                             const JacobianColumns& pattern) {
+  for (const auto& cached : lane_cache_) {
+    if (cached.pattern == &pattern && cached.order == order) return cached.lanes;
+  }
+  const auto& tr = *transcription_;
+  std::vector<std::vector<int>> lane_variables;
+  if (tr.num_nodes() == 1) {
+    // Single shooting: every row may depend on every variable before it.
+    for (const int j : order) lane_variables.push_back({j});
+  } else {
+    // Rows m + q: segment q's part of the Lagrange term.
+    const int m = tr.num_equalities() + tr.num_inequalities();
+    const bool lagrange = tr.lagrange_state() >= 0;
+    std::vector<std::vector<int>> used_by(static_cast<std::size_t>(m + tr.num_nodes()));
+    std::vector<char> has_mayer, exclusive;
+    int without_mayer = 0;  // lanes none of whose variables the Mayer term sees
+    std::vector<int> forbidden_by;
+    std::vector<int> rows;
+    for (const int j : order) {
+      const bool mayer = in_mayer_[static_cast<std::size_t>(j)] != 0;
+      rows.assign(pattern.rows.begin() + pattern.starts[static_cast<std::size_t>(j)],
+                  pattern.rows.begin() + pattern.starts[static_cast<std::size_t>(j) + 1]);
+      if (lagrange) {
+        for (int q = tr.influence(j).first; q <= tr.influence(j).last; ++q) rows.push_back(m + q);
+      }
+      for (const int r : rows) {
+        for (const int l : used_by[static_cast<std::size_t>(r)]) {
+          forbidden_by[static_cast<std::size_t>(l)] = j;
+        }
+      }
+      int lane = -1;
+      // With a Lagrange term a variable of the Mayer term's has a lane of its own.
+      if (!(mayer && (lagrange || without_mayer == 0))) {
+        for (int l = 0; l < static_cast<int>(lane_variables.size()); ++l) {
+          if (forbidden_by[static_cast<std::size_t>(l)] != j &&
+              exclusive[static_cast<std::size_t>(l)] == 0 &&
+              !(mayer && has_mayer[static_cast<std::size_t>(l)] != 0)) {
+            lane = l;
+            break;
+          }
+        }
+      }
+      if (lane < 0) {
+        lane = static_cast<int>(lane_variables.size());
+        lane_variables.emplace_back();
+        has_mayer.push_back(0);
+        exclusive.push_back(mayer && lagrange ? 1 : 0);
+        forbidden_by.push_back(-1);
+        ++without_mayer;
+      }
+      lane_variables[static_cast<std::size_t>(lane)].push_back(j);
+      if (mayer && has_mayer[static_cast<std::size_t>(lane)] == 0) {
+        has_mayer[static_cast<std::size_t>(lane)] = 1;
+        --without_mayer;
+      }
+      for (const int r : rows) {
+        auto& lanes = used_by[static_cast<std::size_t>(r)];
+        if (lanes.empty() || lanes.back() != lane) lanes.push_back(lane);
+      }
+    }
+  }
+  Lanes lanes;
+  lanes.starts.push_back(0);
+  for (const auto& variables : lane_variables) {
+    lanes.variables.insert(lanes.variables.end(), variables.begin(), variables.end());
+    lanes.starts.push_back(static_cast<int>(lanes.variables.size()));
+  }
+  lane_cache_.push_back({&pattern, order, std::move(lanes)});
+  return lane_cache_.back().lanes;
+}
+
 bool Evaluator::exact_gradients(Eigen::VectorXd& g,
                                 Eigen::MatrixXd* jacobian,
                                 const JacobianColumns* pattern,
                                 Eigen::VectorXd* values,
-                                std::span<const int> subset) {
+                                std::span<const int> subset,
+                                const Base* base) {
   const auto& tr = *transcription_;
   const int n = tr.num_variables();
   const int m = tr.num_equalities() + tr.num_inequalities();
   g.resize(n);
   if (jacobian != nullptr) jacobian->resize(m, n);
-  const Eigen::VectorXd physical = tr.to_physical(nominal_x_);
+  const Simulator<double>& reference = base != nullptr ? *base->simulator : nominal_;
+  const Eigen::VectorXd physical = tr.to_physical(base != nullptr ? *base->x : nominal_x_);
   // Directions are grouped by the breakpoint where their influence starts, so that a
   // chunk of late knot values (or of late node states) integrates a late part only (see
   // Simulator::run_from).
@@ -258,8 +341,17 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
   std::stable_sort(order.begin(), order.end(), [&](int l, int r) {
     return tr.first_influence(l) < tr.first_influence(r);
   });
-  const int num_directions = static_cast<int>(order.size());
-  const int chunks = (num_directions + kGradientDirections - 1) / kGradientDirections;
+  // The dense path reads every row: one variable per direction. The sparse path may seed
+  // several variables in one direction (lanes_for).
+  Lanes single;
+  if (pattern == nullptr) {
+    single.variables = order;
+    single.starts.resize(order.size() + 1);
+    for (std::size_t l = 0; l <= order.size(); ++l) single.starts[l] = static_cast<int>(l);
+  }
+  const Lanes& lanes = pattern == nullptr ? single : lanes_for(order, *pattern);
+  const int num_lanes = static_cast<int>(lanes.starts.size()) - 1;
+  const int chunks = (num_lanes + kGradientDirections - 1) / kGradientDirections;
   const int threads = static_cast<int>(duals_.size());
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
@@ -273,12 +365,29 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
                            : tr.inequality_rows()[static_cast<std::size_t>(r - num_equalities)];
     return (dual.raw()[row.raw] - row.bound) * (row.sign / row.scale);
   };
+  // Variable j's objective derivative from direction d of a shared lane (lanes_for): with
+  // a Lagrange term, the sum of its segments' integrals (in the order of Simulator::finish,
+  // without the others' exact zeros: the same value); else the objective's derivative for
+  // the lane's variable of the Mayer term, exactly zero for the others.
+  const int lagrange = tr.lagrange_state();
+  const bool maximize = tr.problem().maximize();
+  auto shared_objective_derivative = [&](const Simulator<GradientDual>& dual, int j, int d) {
+    if (lagrange < 0) {
+      return in_mayer_[static_cast<std::size_t>(j)] != 0 ? dual.objective().derivative(d) : 0.0;
+    }
+    const SegmentRange& acts = tr.influence(j);
+    double total = dual.segment_end(lagrange, acts.first).derivative(d);
+    for (int q = acts.first + 1; q <= acts.last; ++q) {
+      total += dual.segment_end(lagrange, q).derivative(d);
+    }
+    return maximize ? -total : total;
+  };
   for_each_item(threads, chunks, [&](int thread, int chunk) {
     Simulator<GradientDual>& dual = *duals_[static_cast<std::size_t>(thread)];
     auto& x = xs[static_cast<std::size_t>(thread)];
     auto& c = cs[static_cast<std::size_t>(thread)];
     const int first = chunk * kGradientDirections;
-    const int count = std::min(kGradientDirections, num_directions - first);
+    const int count = std::min(kGradientDirections, num_lanes - first);
     // The point without seeds, once per thread: each chunk clears its own seeds after its
     // run (a full reset per chunk would cost O(n) per chunk, O(n^2) per gradient).
     if (x.size() != n) {
@@ -287,14 +396,20 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
         x[j] = GradientDual(physical[j]);
       }
     }
-    const std::span<const int> directions(order.data() + first, static_cast<std::size_t>(count));
+    // Lane d's variables: lanes.variables[lane_start(d) .. lane_start(d + 1)).
+    auto lane_start = [&](int d) { return lanes.starts[static_cast<std::size_t>(first + d)]; };
+    const std::span<const int> variables(
+        lanes.variables.data() + lane_start(0),
+        static_cast<std::size_t>(lane_start(count) - lane_start(0)));
     for (int d = 0; d < count; ++d) {
-      // Seed d/dx_scaled: x_physical = scale * x_scaled.
-      const int j = directions[static_cast<std::size_t>(d)];
-      x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
+      for (int v = lane_start(d); v < lane_start(d + 1); ++v) {
+        // Seed d/dx_scaled: x_physical = scale * x_scaled.
+        const int j = lanes.variables[static_cast<std::size_t>(v)];
+        x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
+      }
     }
-    const auto status = dual.run_from(x, steps_, plan_for(directions), nominal_);
-    for (const int j : directions) {
+    const auto status = dual.run_from(x, steps_, plan_for(variables), reference);
+    for (const int j : variables) {
       x[j] = GradientDual(physical[j]);
     }
     if (!status.ok) {
@@ -303,18 +418,21 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
     }
     if (pattern == nullptr) dual.constraints(c);
     for (int d = 0; d < count; ++d) {
-      const int j = directions[static_cast<std::size_t>(d)];
-      g[j] = dual.objective().derivative(d);
-      if (pattern == nullptr) {
-        for (int i = 0; i < m; ++i) {
-          (*jacobian)(i, j) = c[i].derivative(d);
+      const bool shared = lane_start(d + 1) - lane_start(d) > 1;
+      for (int v = lane_start(d); v < lane_start(d + 1); ++v) {
+        const int j = lanes.variables[static_cast<std::size_t>(v)];
+        g[j] = shared ? shared_objective_derivative(dual, j, d) : dual.objective().derivative(d);
+        if (pattern == nullptr) {
+          for (int i = 0; i < m; ++i) {
+            (*jacobian)(i, j) = c[i].derivative(d);
+          }
+          continue;
         }
-        continue;
-      }
-      for (int k = pattern->starts[static_cast<std::size_t>(j)];
-           k < pattern->starts[static_cast<std::size_t>(j) + 1];
-           ++k) {
-        (*values)[k] = row_value(dual, pattern->rows[static_cast<std::size_t>(k)]).derivative(d);
+        for (int k = pattern->starts[static_cast<std::size_t>(j)];
+             k < pattern->starts[static_cast<std::size_t>(j) + 1];
+             ++k) {
+          (*values)[k] = row_value(dual, pattern->rows[static_cast<std::size_t>(k)]).derivative(d);
+        }
       }
     }
     return true;

@@ -70,28 +70,49 @@ class Evaluator {
  private:
   bool run_nominal(const Eigen::VectorXd& x);
   bool ensure_nominal(const Eigen::VectorXd& x);
+  // The point of a derivative run and the double run there, which replays steps_ (the
+  // nominal run's, or a perturbed run of the Hessian's).
+  struct Base {
+    const Eigen::VectorXd* x;
+    const Simulator<double>* simulator;
+  };
   // Writes the Jacobian into `jacobian` (m x n), or with a pattern into its entries' values.
   // With `directions` (a pattern only), only those variables' components of g and columns
-  // are computed; the others are left as they were.
+  // are computed; the others are left as they were. At the nominal point unless `base`.
   bool exact_gradients(Eigen::VectorXd& g,
                        Eigen::MatrixXd* jacobian,
                        const JacobianColumns* pattern,
                        Eigen::VectorXd* values,
-                       std::span<const int> directions = {});
+                       std::span<const int> directions = {},
+                       const Base* base = nullptr);
   bool difference_gradients(bool central,
                             bool complete_runs,
                             Eigen::VectorXd& g,
                             Eigen::MatrixXd& jacobian);
-  // sigma g + J' weights from the exact gradients at the nominal point, the Jacobian at the
-  // entries of `jacobian`; reuses the last sparse_gradients when it was at that point. With
-  // `directions`, only those components are meaningful (and only they are computed).
+  // sigma g + J' weights from the exact gradients at the nominal point (or at `base`), the
+  // Jacobian at the entries of `jacobian`; at the nominal point, reuses the last
+  // sparse_gradients when it was at that point. With `directions`, only those components
+  // are meaningful (and only they are computed).
   bool lagrangian_gradient(double sigma,
                            const Eigen::VectorXd& weights,
                            const JacobianColumns& jacobian,
                            Eigen::VectorXd& gradient,
-                           std::span<const int> directions = {});
+                           std::span<const int> directions = {},
+                           const Base* base = nullptr);
   // The parts of the trajectory that the variables in `variables` move.
   RunPlan plan_for(std::span<const int> variables) const;
+  // The dual directions of the sparse path: the variables seeded together in each (lane l:
+  // variables[starts[l] .. starts[l + 1])).
+  struct Lanes {
+    std::vector<int> starts, variables;
+  };
+  // Lanes for the directions `order` (in that order), first fit: multiple shooting seeds
+  // in one direction variables that share no row of `pattern`, of which at most one the
+  // Mayer term sees, and with a Lagrange term none of which it sees and no two acting on
+  // one segment (the objective's derivative of each is then the sum of its segments'
+  // integrals); their derivatives are apart in every output read. Single shooting: one
+  // variable per lane. Computed once per direction set and pattern.
+  const Lanes& lanes_for(const std::vector<int>& order, const JacobianColumns& pattern);
 
   const Transcription* transcription_;
   SolveOptions options_;
@@ -110,6 +131,13 @@ class Evaluator {
   Eigen::VectorXd sparse_x_, sparse_g_, sparse_values_;
   const JacobianColumns* sparse_pattern_ = nullptr;
   Eigen::VectorXd work_g_, work_values_, base_gradient_, perturbed_gradient_;
+  std::vector<char> in_mayer_;  // per variable: the Mayer term may depend on it
+  struct CachedLanes {
+    const JacobianColumns* pattern;
+    std::vector<int> order;
+    Lanes lanes;
+  };
+  std::vector<CachedLanes> lane_cache_;
   long num_functions_ = 0;
   long num_gradients_ = 0;
 };

@@ -84,6 +84,9 @@ class Simulator {
 
   /// The NLP objective (minimized: the negative for maximize problems).
   const T& objective() const { return objective_; }
+  /// Augmented state i at the end of segment q (multiple shooting: an integral's
+  /// accumulator holds segment q's part; the integrals are their sums).
+  const T& segment_end(int i, int q) const { return segment_ends_(i, q); }
   /// The raw constraint values, in Transcription::raw_constraints() order.
   const Vector<T>& raw() const { return raw_; }
   /// The NLP constraint vector c (equalities first, then inequalities >= 0).

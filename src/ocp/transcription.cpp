@@ -9,6 +9,7 @@
 #include <string>
 
 #include "state_guess.hpp"
+#include "tomp/assert.hpp"
 
 namespace tomp::ocp::detail {
 
@@ -384,6 +385,33 @@ JacobianColumns Transcription::jacobian_columns() const {
   return columns;
 }
 
+std::vector<int> Transcription::mayer_variables() const {
+  return problem_->mayer_cost() ? endpoint_variables() : std::vector<int>();
+}
+
+std::vector<int> Transcription::endpoint_variables() const {
+  const int n = num_variables();
+  const int last = num_nodes() - 1;
+  std::vector<int> block;
+  for (int j = 0; j < n; ++j) {
+    const SegmentRange& acts = influence(j);
+    // Every segment with interior events; else the last one (its end is the final state;
+    // parameters act on every segment) and the free initial states (variables themselves,
+    // no integration before them).
+    const bool acting = problem_->events().empty() ? acts.first <= last && last <= acts.last
+                                                   : acts.first <= last && 0 <= acts.last;
+    if (acting) block.push_back(j);
+  }
+  if (problem_->events().empty()) {
+    for (int i = 0; i < static_cast<int>(problem_->states().size()); ++i) {
+      if (initial_state_variable(i) >= 0) block.push_back(initial_state_variable(i));
+    }
+  }
+  std::sort(block.begin(), block.end());
+  block.erase(std::unique(block.begin(), block.end()), block.end());
+  return block;
+}
+
 std::vector<std::vector<int>> Transcription::hessian_blocks() const {
   const int n = num_variables();
   const int last = num_nodes() - 1;
@@ -398,20 +426,7 @@ std::vector<std::vector<int>> Transcription::hessian_blocks() const {
   };
   std::vector<std::vector<int>> segment_blocks;
   for (int q = 0; q <= last; ++q) segment_blocks.push_back(acting_on(q, q));
-  std::vector<int> endpoint_block;
-  if (!problem_->events().empty()) {
-    endpoint_block = acting_on(0, last);
-  } else {
-    // The initial states are variables themselves (no integration before them); the final
-    // states are the last segment's end; parameters act on every segment.
-    endpoint_block = segment_blocks.back();
-    for (int i = 0; i < static_cast<int>(problem_->states().size()); ++i) {
-      if (initial_state_variable(i) >= 0) endpoint_block.push_back(initial_state_variable(i));
-    }
-    std::sort(endpoint_block.begin(), endpoint_block.end());
-    endpoint_block.erase(std::unique(endpoint_block.begin(), endpoint_block.end()),
-                         endpoint_block.end());
-  }
+  const std::vector<int> endpoint_block = endpoint_variables();
   std::vector<std::vector<int>> blocks;
   bool segments_added = false;  // the per-segment blocks, once for every integral
   auto add_segments = [&] {
@@ -479,47 +494,95 @@ HessianColoring Transcription::hessian_coloring() const {
     group_of[static_cast<std::size_t>(j)] = static_cast<int>(coloring.groups.size());
     coloring.groups.push_back({j});
   }
-  // Greedy distance-2 coloring of the other columns over the non-hub rows: a column takes
-  // the first group none of whose members shares such a row with it.
-  // Columns with the most entries first (the largest-first order of greedy coloring: the
-  // most constrained columns choose while most groups are still open).
+  // Greedy star coloring of the other columns over the non-hub structure (Gebremedhin,
+  // Manne and Pothen, SIAM Review 47, 2005): neighbours differ (distance-1), and no path
+  // of four variables alternates between two groups. Then every entry (i, j) is read
+  // directly from one side: from j's group at row i when no other neighbour of i is in
+  // j's group, else from i's group at row j (were both blocked, by k in row i and l in
+  // row j, k - i - j - l would alternate). A distance-2 coloring (no row holding two
+  // members of a group) needs about as many groups as two neighbouring segments have
+  // local variables; a star coloring about as many as one segment has: fewer gradient
+  // differences per Hessian. Columns with the most entries first (the largest-first order
+  // of greedy coloring: the most constrained columns choose while most groups are open).
   const int hub_groups = static_cast<int>(coloring.groups.size());
+  std::vector<std::vector<int>> local(static_cast<std::size_t>(n));  // non-hub neighbours
   std::vector<int> order;
   for (int j = 0; j < n; ++j) {
-    if (!hub[static_cast<std::size_t>(j)]) order.push_back(j);
+    if (hub[static_cast<std::size_t>(j)]) continue;
+    order.push_back(j);
+    for (const int i : adjacent[static_cast<std::size_t>(j)]) {
+      if (i != j && !hub[static_cast<std::size_t>(i)])
+        local[static_cast<std::size_t>(j)].push_back(i);
+    }
   }
   std::stable_sort(order.begin(), order.end(), [&](int l, int r) {
     return adjacent[static_cast<std::size_t>(l)].size() >
            adjacent[static_cast<std::size_t>(r)].size();
   });
-  std::vector<int> forbidden_by(static_cast<std::size_t>(n) + 1, -1);
-  for (const int j : order) {
-    for (const int i : adjacent[static_cast<std::size_t>(j)]) {
-      if (hub[static_cast<std::size_t>(i)]) continue;
-      for (const int other : adjacent[static_cast<std::size_t>(i)]) {
-        const int group = group_of[static_cast<std::size_t>(other)];
-        if (group >= hub_groups) forbidden_by[static_cast<std::size_t>(group)] = j;
+  // color[j]: the star color of a non-hub column (-1 before it is colored); count[i][c]: how
+  // many colored neighbours of i have color c.
+  std::vector<int> color(static_cast<std::size_t>(n), -1);
+  std::vector<std::vector<int>> count(static_cast<std::size_t>(n));
+  auto neighbours_of_color = [&](int i, int c) {
+    const auto& row = count[static_cast<std::size_t>(i)];
+    return c < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(c)] : 0;
+  };
+  int colors = 0;
+  std::vector<int> forbidden_by, seen_by;
+  for (const int v : order) {
+    forbidden_by.assign(static_cast<std::size_t>(colors), -1);
+    seen_by.assign(static_cast<std::size_t>(colors), 0);
+    const auto& around = local[static_cast<std::size_t>(v)];
+    for (const int w : around) {
+      const int cw = color[static_cast<std::size_t>(w)];
+      if (cw < 0) continue;
+      forbidden_by[static_cast<std::size_t>(cw)] = v;  // distance-1
+      ++seen_by[static_cast<std::size_t>(cw)];
+    }
+    for (const int w : around) {
+      const int cw = color[static_cast<std::size_t>(w)];
+      if (cw < 0) continue;
+      for (const int x : local[static_cast<std::size_t>(w)]) {
+        const int cx = color[static_cast<std::size_t>(x)];
+        if (x == v || cx < 0) continue;
+        // v - w - x - y with y another neighbour of x in w's group: v may not take x's.
+        if (neighbours_of_color(x, cw) > 1) forbidden_by[static_cast<std::size_t>(cx)] = v;
+        // a - v - w - x with a another neighbour of v in w's group: v may not take x's.
+        if (seen_by[static_cast<std::size_t>(cw)] > 1)
+          forbidden_by[static_cast<std::size_t>(cx)] = v;
       }
     }
-    int group = hub_groups;
-    while (group < static_cast<int>(coloring.groups.size()) &&
-           forbidden_by[static_cast<std::size_t>(group)] == j) {
-      ++group;
+    int c = 0;
+    while (c < colors && forbidden_by[static_cast<std::size_t>(c)] == v) ++c;
+    if (c == colors) ++colors;
+    color[static_cast<std::size_t>(v)] = c;
+    for (const int w : around) {
+      auto& row = count[static_cast<std::size_t>(w)];
+      if (static_cast<int>(row.size()) <= c) row.resize(static_cast<std::size_t>(c) + 1, 0);
+      ++row[static_cast<std::size_t>(c)];
     }
-    if (group == static_cast<int>(coloring.groups.size())) coloring.groups.emplace_back();
+  }
+  coloring.groups.resize(static_cast<std::size_t>(hub_groups + colors));
+  for (const int j : order) {
+    const int group = hub_groups + color[static_cast<std::size_t>(j)];
     coloring.groups[static_cast<std::size_t>(group)].push_back(j);
     group_of[static_cast<std::size_t>(j)] = group;
   }
+  for (auto& group : coloring.groups) std::sort(group.begin(), group.end());
   // The lower triangle by columns, each entry with the difference it is read from.
   for (int j = 0; j < n; ++j) {
     for (const int i : adjacent[static_cast<std::size_t>(j)]) {
       if (i < j) continue;
       coloring.rows.push_back(i);
       coloring.cols.push_back(j);
-      // A hub column, or a non-hub row of a colored column: the column's own group; a hub
-      // row of a colored column: the hub's column (the Hessian is symmetric).
-      const bool from_column =
-          hub[static_cast<std::size_t>(j)] || !hub[static_cast<std::size_t>(i)];
+      // A hub column: its own group; a hub row of another column: the hub's column (the
+      // Hessian is symmetric); otherwise the side that holds no other member of the group.
+      bool from_column = hub[static_cast<std::size_t>(j)] || !hub[static_cast<std::size_t>(i)];
+      if (from_column && i != j && !hub[static_cast<std::size_t>(j)] &&
+          neighbours_of_color(i, color[static_cast<std::size_t>(j)]) > 1) {
+        TOMP_ASSERT(neighbours_of_color(j, color[static_cast<std::size_t>(i)]) == 1);
+        from_column = false;
+      }
       const int source = from_column ? j : i;
       coloring.entry_group.push_back(group_of[static_cast<std::size_t>(source)]);
       coloring.entry_component.push_back(from_column ? i : j);

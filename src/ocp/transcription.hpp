@@ -139,6 +139,11 @@ class Transcription {
   /// free initial states and the variables acting on the last segment (every segment when
   /// the problem has interior events).
   std::vector<std::vector<int>> hessian_blocks() const;
+  /// The variables the Mayer term may depend on (ascending; none without one): those a
+  /// boundary condition sees (hessian_blocks()). Its derivative in any other variable is
+  /// exactly zero. (A Lagrange term is a sum of the segments' integrals: segment q's
+  /// depends on the variables acting on segment q.)
+  std::vector<int> mayer_variables() const;
   /// The Hessian's structure and its groups (see HessianColoring).
   HessianColoring hessian_coloring() const;
 
@@ -182,6 +187,8 @@ class Transcription {
   Eigen::VectorXd to_scaled(const Eigen::VectorXd& x) const { return x.cwiseQuotient(scale_); }
 
  private:
+  // The variables a Mayer term or boundary condition sees (hessian_blocks()).
+  std::vector<int> endpoint_variables() const;
   void add_variable(std::string name,
                     const std::string& guess_label,
                     double lower,
