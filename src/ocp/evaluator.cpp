@@ -188,22 +188,17 @@ bool Evaluator::lagrangian_hessian(const Eigen::VectorXd& x,
     list.erase(std::unique(list.begin(), list.end()), list.end());
   }
   values.resize(static_cast<Eigen::Index>(coloring.rows.size()));
-  // The perturbed runs replay x's steps and integrate only the parts of the trajectory the
-  // group's variables move (the rest is x's nominal run, which stays as it is: the next
-  // evaluation at x needs no new simulation); each is the base of its group's gradient.
-  Simulator<double>& simulator = *perturbed_.front();
+  // The perturbed points' runs replay x's steps; where the group's variables do not act the
+  // trajectory is x's nominal run, which stays as it is (the next evaluation at x needs no
+  // new simulation).
   Eigen::VectorXd perturbed = x;
-  const Base base{&perturbed, &simulator};
+  RunPlan moved;
+  const Base base{&perturbed, &moved, perturbed_.front().get()};
   for (std::size_t group = 0; group < coloring.groups.size(); ++group) {
     const auto& members = coloring.groups[group];
     perturbed = x;
     for (const int j : members) perturbed[j] += step[j];
-    const auto status =
-        simulator.run_from(tr.to_physical(perturbed), steps_, plan_for(members), nominal_);
-    if (!status.ok) {
-      message_ = "Hessian: " + status.message;
-      return false;
-    }
+    moved = plan_for(members);
     if (!lagrangian_gradient(
             sigma, weights, jacobian, perturbed_gradient_, components[group], &base)) {
       return false;
@@ -222,6 +217,16 @@ bool Evaluator::central_gradients(const Eigen::VectorXd& x,
                                   Eigen::VectorXd& g,
                                   Eigen::MatrixXd& jacobian) {
   return ensure_nominal(x) && difference_gradients(true, true, g, jacobian);
+}
+
+bool Evaluator::covers(const RunPlan& a, const RunPlan& b) {
+  if (a.first_breakpoint > b.first_breakpoint) return false;
+  if (a.segments.empty()) return true;
+  if (b.segments.empty()) return false;
+  for (std::size_t q = 0; q < b.segments.size(); ++q) {
+    if (b.segments[q] != 0 && a.segments[q] == 0) return false;
+  }
+  return true;
 }
 
 RunPlan Evaluator::plan_for(std::span<const int> variables) const {
@@ -327,7 +332,6 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
   const int m = tr.num_equalities() + tr.num_inequalities();
   g.resize(n);
   if (jacobian != nullptr) jacobian->resize(m, n);
-  const Simulator<double>& reference = base != nullptr ? *base->simulator : nominal_;
   const Eigen::VectorXd physical = tr.to_physical(base != nullptr ? *base->x : nominal_x_);
   // Directions are grouped by the breakpoint where their influence starts, so that a
   // chunk of late knot values (or of late node states) integrates a late part only (see
@@ -352,6 +356,31 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
   const Lanes& lanes = pattern == nullptr ? single : lanes_for(order, *pattern);
   const int num_lanes = static_cast<int>(lanes.starts.size()) - 1;
   const int chunks = (num_lanes + kGradientDirections - 1) / kGradientDirections;
+  // Chunk k: the variables lanes.variables[lane_start(k, 0) .. lane_start(k, count(k))).
+  auto lane_start = [&](int chunk, int d) {
+    return lanes.starts[static_cast<std::size_t>(chunk * kGradientDirections + d)];
+  };
+  auto chunk_count = [&](int chunk) {
+    return std::min(kGradientDirections, num_lanes - chunk * kGradientDirections);
+  };
+  std::vector<RunPlan> plans(static_cast<std::size_t>(chunks));
+  bool covered = true;  // every chunk integrates the parts a base point moves
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    const int begin = lane_start(chunk, 0), end = lane_start(chunk, chunk_count(chunk));
+    plans[static_cast<std::size_t>(chunk)] = plan_for(std::span<const int>(
+        lanes.variables.data() + begin, static_cast<std::size_t>(end - begin)));
+    if (base != nullptr)
+      covered = covered && covers(plans[static_cast<std::size_t>(chunk)], *base->moved);
+  }
+  const Simulator<double>* reference = &nominal_;
+  if (base != nullptr && !covered) {
+    const auto status = base->simulator->run_from(physical, steps_, *base->moved, nominal_);
+    if (!status.ok) {
+      message_ = "Hessian: " + status.message;
+      return false;
+    }
+    reference = base->simulator;
+  }
   const int threads = static_cast<int>(duals_.size());
   std::vector<std::string> failures(static_cast<std::size_t>(threads));
   std::vector<Vector<GradientDual>> xs(static_cast<std::size_t>(threads));
@@ -386,8 +415,7 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
     Simulator<GradientDual>& dual = *duals_[static_cast<std::size_t>(thread)];
     auto& x = xs[static_cast<std::size_t>(thread)];
     auto& c = cs[static_cast<std::size_t>(thread)];
-    const int first = chunk * kGradientDirections;
-    const int count = std::min(kGradientDirections, num_lanes - first);
+    const int count = chunk_count(chunk);
     // The point without seeds, once per thread: each chunk clears its own seeds after its
     // run (a full reset per chunk would cost O(n) per chunk, O(n^2) per gradient).
     if (x.size() != n) {
@@ -396,19 +424,19 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
         x[j] = GradientDual(physical[j]);
       }
     }
-    // Lane d's variables: lanes.variables[lane_start(d) .. lane_start(d + 1)).
-    auto lane_start = [&](int d) { return lanes.starts[static_cast<std::size_t>(first + d)]; };
+    // Lane d's variables: lanes.variables[lane_start(chunk, d) .. lane_start(chunk, d + 1)).
     const std::span<const int> variables(
-        lanes.variables.data() + lane_start(0),
-        static_cast<std::size_t>(lane_start(count) - lane_start(0)));
+        lanes.variables.data() + lane_start(chunk, 0),
+        static_cast<std::size_t>(lane_start(chunk, count) - lane_start(chunk, 0)));
     for (int d = 0; d < count; ++d) {
-      for (int v = lane_start(d); v < lane_start(d + 1); ++v) {
+      for (int v = lane_start(chunk, d); v < lane_start(chunk, d + 1); ++v) {
         // Seed d/dx_scaled: x_physical = scale * x_scaled.
         const int j = lanes.variables[static_cast<std::size_t>(v)];
         x[j].derivatives()[static_cast<std::size_t>(d)] = tr.scale()[j];
       }
     }
-    const auto status = dual.run_from(x, steps_, plan_for(variables), reference);
+    const auto status =
+        dual.run_from(x, steps_, plans[static_cast<std::size_t>(chunk)], *reference);
     for (const int j : variables) {
       x[j] = GradientDual(physical[j]);
     }
@@ -418,8 +446,8 @@ bool Evaluator::exact_gradients(Eigen::VectorXd& g,
     }
     if (pattern == nullptr) dual.constraints(c);
     for (int d = 0; d < count; ++d) {
-      const bool shared = lane_start(d + 1) - lane_start(d) > 1;
-      for (int v = lane_start(d); v < lane_start(d + 1); ++v) {
+      const bool shared = lane_start(chunk, d + 1) - lane_start(chunk, d) > 1;
+      for (int v = lane_start(chunk, d); v < lane_start(chunk, d + 1); ++v) {
         const int j = lanes.variables[static_cast<std::size_t>(v)];
         g[j] = shared ? shared_objective_derivative(dual, j, d) : dual.objective().derivative(d);
         if (pattern == nullptr) {

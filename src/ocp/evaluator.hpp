@@ -70,11 +70,14 @@ class Evaluator {
  private:
   bool run_nominal(const Eigen::VectorXd& x);
   bool ensure_nominal(const Eigen::VectorXd& x);
-  // The point of a derivative run and the double run there, which replays steps_ (the
-  // nominal run's, or a perturbed run of the Hessian's).
+  // The point of a derivative run other than the nominal one (the Hessian's perturbed
+  // points): x differs from the nominal point in variables that move the parts `moved` of
+  // the trajectory. When every dual run integrates those parts, the rest is the nominal
+  // run's; otherwise `simulator` first runs x there (replaying steps_).
   struct Base {
     const Eigen::VectorXd* x;
-    const Simulator<double>* simulator;
+    const RunPlan* moved;
+    Simulator<double>* simulator;
   };
   // Writes the Jacobian into `jacobian` (m x n), or with a pattern into its entries' values.
   // With `directions` (a pattern only), only those variables' components of g and columns
@@ -101,6 +104,8 @@ class Evaluator {
                            const Base* base = nullptr);
   // The parts of the trajectory that the variables in `variables` move.
   RunPlan plan_for(std::span<const int> variables) const;
+  // True when plan `a` integrates every part plan `b` does.
+  static bool covers(const RunPlan& a, const RunPlan& b);
   // The dual directions of the sparse path: the variables seeded together in each (lane l:
   // variables[starts[l] .. starts[l + 1])).
   struct Lanes {
