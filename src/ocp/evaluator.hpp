@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The NLP seen by SLSQP: f(x), c(x) and their gradients at a scaled NLP vector x, by
 // simulation. Gradients are exact (dual numbers through the integrator, chunks of
-// kGradientDirections directions) or finite differences (forward as Kraft 1994 eqs.
+// kGradientDirections directions; on multiple shooting's sparse path a direction may seed
+// several variables whose outputs are apart) or finite differences (forward as Kraft 1994 eqs.
 // 2.19–2.21, or central); every derivative run replays the step sequence of the nominal
 // simulation at x, so derivatives are those of the discrete trajectory behind f and c.
 // A derivative run integrates only the part of the trajectory its variables move (single
@@ -116,7 +117,8 @@ class Evaluator {
   // Mayer term sees, and with a Lagrange term none of which it sees and no two acting on
   // one segment (the objective's derivative of each is then the sum of its segments'
   // integrals); their derivatives are apart in every output read. Single shooting: one
-  // variable per lane. Computed once per direction set and pattern.
+  // variable per lane. Computed once per direction set and pattern (by its address, as the
+  // sparse_gradients cache: a pattern must not change while the evaluator uses it).
   const Lanes& lanes_for(const std::vector<int>& order, const JacobianColumns& pattern);
 
   const Transcription* transcription_;

@@ -65,9 +65,10 @@ struct JacobianColumns {
 
 /// The structure of the Hessian of the Lagrangian sigma f + w' c (lower triangle) and how its
 /// values come from differences of the exact Lagrangian gradient: the variables of a group
-/// are perturbed at once (one gradient evaluation per group), which the structure allows
-/// when no row of the Hessian, apart from the hubs' rows, holds two of them (a distance-2
-/// coloring of the columns). A hub is a variable coupled to at least half of all variables
+/// are perturbed at once (one gradient evaluation per group). The non-hub columns are
+/// star-colored (neighbours differ in group; no path of four variables alternates between
+/// two groups), so that each entry is read from the side, row or column, whose row holds no
+/// other member of the group. A hub is a variable coupled to at least half of all variables
 /// (a parameter such as a free final time, acting on every segment): a group of its own,
 /// whose column also gives, by symmetry, the hub rows of the other columns. Multiple
 /// shooting needs about as many groups as a segment has local variables, whatever the
