@@ -144,7 +144,49 @@ TEST(MultipleShootingSparse, IntegralPathConstraint) {
                              true);
 }
 
-// Files with free final times, path constraints, state bounds, boundary conditions.
+// Shared dual directions with a Lagrange term, a Mayer term and maximize together: the
+// objective's derivative of each variable of a shared direction is the sum of its
+// segments' integrals (negated), bit for bit the dense one.
+TEST(MultipleShootingSparse, LagrangeAndMayerTermsMaximized) {
+  for (const bool maximize : {false, true}) {
+    SCOPED_TRACE(::testing::Message() << "maximize " << maximize);
+    Problem problem = tomp::examples::make_brachistochrone(
+        {.knots = 11, .theta_guess = 0.4, .constraint_points = 23});
+    problem.set_lagrange_cost([](const auto&, const auto& z, const auto& u, const auto&) {
+      return 0.1 * u[0] * u[0] + 0.01 * z[2] * z[2];
+    });
+    problem.set_maximize(maximize);
+    expect_sparse_equals_dense(problem,
+                               multiple(tomp::examples::brachistochrone_options(), 7),
+                               GradientMethod::kExact,
+                               true);
+  }
+}
+
+// The shared directions integrate fewer segments than chunks of consecutive variables (the
+// dense path): one dual run over the segments instead of overlapping chunks.
+TEST(MultipleShootingSparse, SharedDirectionsIntegrateLess) {
+  const Problem problem = tomp::examples::make_brachistochrone({.constrained = true, .knots = 21});
+  const SolveOptions options = multiple(tomp::examples::brachistochrone_options(), 0);
+  const Transcription tr(problem, options);
+  const JacobianColumns columns = tr.jacobian_columns();
+  Evaluator dense(tr, options, GradientMethod::kExact);
+  Evaluator sparse(tr, options, GradientMethod::kExact);
+  const Eigen::VectorXd x = moved(tr);
+  double f = 0.0;
+  Eigen::VectorXd c, g, values;
+  Eigen::MatrixXd jacobian;
+  ASSERT_TRUE(dense.functions(x, f, c));
+  ASSERT_TRUE(sparse.functions(x, f, c));
+  const long dense_before = dense.rhs_evaluations(), sparse_before = sparse.rhs_evaluations();
+  ASSERT_TRUE(dense.gradients(x, g, jacobian));
+  ASSERT_TRUE(sparse.sparse_gradients(x, columns, g, values));
+  EXPECT_LT(2 * (sparse.rhs_evaluations() - sparse_before),
+            1.5 * static_cast<double>(dense.rhs_evaluations() - dense_before));
+}
+
+// Files with free final times, path constraints, state bounds, boundary conditions, Lagrange
+// terms (S1, S6, S11).
 class MultipleShootingSparseFile : public testing::TestWithParam<const char*> {};
 
 TEST_P(MultipleShootingSparseFile, SparseValuesEqualTheDenseJacobian) {
@@ -160,9 +202,12 @@ TEST_P(MultipleShootingSparseFile, SparseValuesEqualTheDenseJacobian) {
 
 INSTANTIATE_TEST_SUITE_P(TestData,
                          MultipleShootingSparseFile,
-                         testing::Values("S2-brachistochrone-free-tf.toml",
+                         testing::Values("S1-bryson-denham.toml",
+                                         "S2-brachistochrone-free-tf.toml",
+                                         "S6-rayleigh-unconstrained.toml",
                                          "S8-goddard-rocket.toml",
                                          "S9-robot-arm-min-time.toml",
+                                         "S11-hanging-chain.toml",
                                          "S13-hang-glider.toml"));
 
 // --- The exact Hessian of the Lagrangian ------------------------------------------------
