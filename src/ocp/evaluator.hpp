@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The NLP seen by SLSQP: f(x), c(x) and their gradients at a scaled NLP vector x, by
 // simulation. Gradients are exact (dual numbers through the integrator, chunks of
-// kGradientDirections directions) or finite differences (forward as Kraft 1994 eqs.
+// kGradientDirections directions; on multiple shooting's sparse path a direction may seed
+// several variables whose outputs are apart) or finite differences (forward as Kraft 1994 eqs.
 // 2.19–2.21, or central); every derivative run replays the step sequence of the nominal
 // simulation at x, so derivatives are those of the discrete trajectory behind f and c.
 // A derivative run integrates only the part of the trajectory its variables move (single
@@ -70,28 +71,55 @@ class Evaluator {
  private:
   bool run_nominal(const Eigen::VectorXd& x);
   bool ensure_nominal(const Eigen::VectorXd& x);
+  // The point of a derivative run other than the nominal one (the Hessian's perturbed
+  // points): x differs from the nominal point in variables that move the parts `moved` of
+  // the trajectory. When every dual run integrates those parts, the rest is the nominal
+  // run's; otherwise `simulator` first runs x there (replaying steps_).
+  struct Base {
+    const Eigen::VectorXd* x;
+    const RunPlan* moved;
+    Simulator<double>* simulator;
+  };
   // Writes the Jacobian into `jacobian` (m x n), or with a pattern into its entries' values.
   // With `directions` (a pattern only), only those variables' components of g and columns
-  // are computed; the others are left as they were.
+  // are computed; the others are left as they were. At the nominal point unless `base`.
   bool exact_gradients(Eigen::VectorXd& g,
                        Eigen::MatrixXd* jacobian,
                        const JacobianColumns* pattern,
                        Eigen::VectorXd* values,
-                       std::span<const int> directions = {});
+                       std::span<const int> directions = {},
+                       const Base* base = nullptr);
   bool difference_gradients(bool central,
                             bool complete_runs,
                             Eigen::VectorXd& g,
                             Eigen::MatrixXd& jacobian);
-  // sigma g + J' weights from the exact gradients at the nominal point, the Jacobian at the
-  // entries of `jacobian`; reuses the last sparse_gradients when it was at that point. With
-  // `directions`, only those components are meaningful (and only they are computed).
+  // sigma g + J' weights from the exact gradients at the nominal point (or at `base`), the
+  // Jacobian at the entries of `jacobian`; at the nominal point, reuses the last
+  // sparse_gradients when it was at that point. With `directions`, only those components
+  // are meaningful (and only they are computed).
   bool lagrangian_gradient(double sigma,
                            const Eigen::VectorXd& weights,
                            const JacobianColumns& jacobian,
                            Eigen::VectorXd& gradient,
-                           std::span<const int> directions = {});
+                           std::span<const int> directions = {},
+                           const Base* base = nullptr);
   // The parts of the trajectory that the variables in `variables` move.
   RunPlan plan_for(std::span<const int> variables) const;
+  // True when plan `a` integrates every part plan `b` does.
+  static bool covers(const RunPlan& a, const RunPlan& b);
+  // The dual directions of the sparse path: the variables seeded together in each (lane l:
+  // variables[starts[l] .. starts[l + 1])).
+  struct Lanes {
+    std::vector<int> starts, variables;
+  };
+  // Lanes for the directions `order` (in that order), first fit: multiple shooting seeds
+  // in one direction variables that share no row of `pattern`, of which at most one the
+  // Mayer term sees, and with a Lagrange term none of which it sees and no two acting on
+  // one segment (the objective's derivative of each is then the sum of its segments'
+  // integrals); their derivatives are apart in every output read. Single shooting: one
+  // variable per lane. Computed once per direction set and pattern (by its address, as the
+  // sparse_gradients cache: a pattern must not change while the evaluator uses it).
+  const Lanes& lanes_for(const std::vector<int>& order, const JacobianColumns& pattern);
 
   const Transcription* transcription_;
   SolveOptions options_;
@@ -110,6 +138,13 @@ class Evaluator {
   Eigen::VectorXd sparse_x_, sparse_g_, sparse_values_;
   const JacobianColumns* sparse_pattern_ = nullptr;
   Eigen::VectorXd work_g_, work_values_, base_gradient_, perturbed_gradient_;
+  std::vector<char> in_mayer_;  // per variable: the Mayer term may depend on it
+  struct CachedLanes {
+    const JacobianColumns* pattern;
+    std::vector<int> order;
+    Lanes lanes;
+  };
+  std::vector<CachedLanes> lane_cache_;
   long num_functions_ = 0;
   long num_gradients_ = 0;
 };

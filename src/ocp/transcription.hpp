@@ -65,9 +65,10 @@ struct JacobianColumns {
 
 /// The structure of the Hessian of the Lagrangian sigma f + w' c (lower triangle) and how its
 /// values come from differences of the exact Lagrangian gradient: the variables of a group
-/// are perturbed at once (one gradient evaluation per group), which the structure allows
-/// when no row of the Hessian, apart from the hubs' rows, holds two of them (a distance-2
-/// coloring of the columns). A hub is a variable coupled to at least half of all variables
+/// are perturbed at once (one gradient evaluation per group). The non-hub columns are
+/// star-colored (neighbours differ in group; no path of four variables alternates between
+/// two groups), so that each entry is read from the side, row or column, whose row holds no
+/// other member of the group. A hub is a variable coupled to at least half of all variables
 /// (a parameter such as a free final time, acting on every segment): a group of its own,
 /// whose column also gives, by symmetry, the hub rows of the other columns. Multiple
 /// shooting needs about as many groups as a segment has local variables, whatever the
@@ -139,6 +140,11 @@ class Transcription {
   /// free initial states and the variables acting on the last segment (every segment when
   /// the problem has interior events).
   std::vector<std::vector<int>> hessian_blocks() const;
+  /// The variables the Mayer term may depend on (ascending; none without one): those a
+  /// boundary condition sees (hessian_blocks()). Its derivative in any other variable is
+  /// exactly zero. (A Lagrange term is a sum of the segments' integrals: segment q's
+  /// depends on the variables acting on segment q.)
+  std::vector<int> mayer_variables() const;
   /// The Hessian's structure and its groups (see HessianColoring).
   HessianColoring hessian_coloring() const;
 
@@ -182,6 +188,8 @@ class Transcription {
   Eigen::VectorXd to_scaled(const Eigen::VectorXd& x) const { return x.cwiseQuotient(scale_); }
 
  private:
+  // The variables a Mayer term or boundary condition sees (hessian_blocks()).
+  std::vector<int> endpoint_variables() const;
   void add_variable(std::string name,
                     const std::string& guess_label,
                     double lower,
