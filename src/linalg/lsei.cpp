@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "triangular_elimination.hpp"
 
@@ -27,7 +28,154 @@ bool is_upper_triangular(const Eigen::Ref<const Eigen::MatrixXd>& e) {
   return true;
 }
 
+// Equality rows with triangular pivots: rows r_1, r_2, ... (in row order) and columns p_1,
+// p_2, ... where column p_k is zero in every row before r_k and |C(r_k, p_k)| is at least
+// kPivotShare of row r_k's largest entry, so that C restricted to these rows and columns is
+// lower triangular and well pivoted. Multiple shooting's continuity rows have them (the
+// node state s_{k+1,i} enters first in its own defect row, with coefficient 1 before the
+// scalings). Greedy in row order: each row takes the largest of the columns that start in it.
+constexpr double kPivotShare = 0.1;
+// Elimination by pivots pays off only with many equality rows (the orthogonal path is
+// O(mc n^2), the reduction O(mc n (n - mc))); below this the orthogonal path always runs.
+constexpr Eigen::Index kMinPivotRows = 16;
+// Largest |entry| of C_RP^-1 C_RF accepted: beyond it the reduction (which is not
+// orthogonal) would cost more accuracy than the orthogonal path.
+constexpr double kMaxGrowth = 1e8;
+// Relative residual of the stationarity condition accepted from the reduction (the
+// orthogonal path reaches ~1e-14).
+constexpr double kStationarityTolerance = 1e-10;
+
+void find_pivots(const Eigen::Ref<const Eigen::MatrixXd>& c,
+                 std::vector<Eigen::Index>& rows,
+                 std::vector<Eigen::Index>& cols) {
+  const Eigen::Index mc = c.rows(), n = c.cols();
+  rows.clear();
+  cols.clear();
+  std::vector<Eigen::Index> first_row(static_cast<std::size_t>(n), mc);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < mc; ++i) {
+      if (c(i, j) != 0.0) {
+        first_row[static_cast<std::size_t>(j)] = i;
+        break;
+      }
+    }
+  }
+  Eigen::VectorXd row_max = c.cwiseAbs().rowwise().maxCoeff();
+  std::vector<Eigen::Index> best(static_cast<std::size_t>(mc), -1);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index r = first_row[static_cast<std::size_t>(j)];
+    if (r == mc) continue;
+    auto& b = best[static_cast<std::size_t>(r)];
+    if (b < 0 || std::abs(c(r, j)) > std::abs(c(r, b))) b = j;
+  }
+  for (Eigen::Index r = 0; r < mc; ++r) {
+    const Eigen::Index j = best[static_cast<std::size_t>(r)];
+    if (j >= 0 && std::abs(c(r, j)) >= kPivotShare * row_max(r)) {
+      rows.push_back(r);
+      cols.push_back(j);
+    }
+  }
+}
+
 }  // namespace
+
+bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
+                                 const Eigen::Ref<const Eigen::VectorXd>& f,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& c,
+                                 const Eigen::Ref<const Eigen::VectorXd>& d,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& g,
+                                 const Eigen::Ref<const Eigen::VectorXd>& h,
+                                 Eigen::VectorXd& x,
+                                 Eigen::VectorXd& multipliers,
+                                 LsqStatus& status) {
+  const Eigen::Index n = e.cols(), mc = c.rows(), mg = g.rows();
+  if (mc < kMinPivotRows) return false;
+  std::vector<Eigen::Index> rows, cols;
+  find_pivots(c, rows, cols);
+  const auto k = static_cast<Eigen::Index>(rows.size());
+  if (2 * k < mc || k >= n) return false;
+  // The other rows and the free columns.
+  std::vector<char> is_pivot_row(static_cast<std::size_t>(mc), 0);
+  std::vector<char> is_pivot_col(static_cast<std::size_t>(n), 0);
+  for (const Eigen::Index r : rows) is_pivot_row[static_cast<std::size_t>(r)] = 1;
+  for (const Eigen::Index j : cols) is_pivot_col[static_cast<std::size_t>(j)] = 1;
+  std::vector<Eigen::Index> other, free;
+  for (Eigen::Index r = 0; r < mc; ++r)
+    if (!is_pivot_row[static_cast<std::size_t>(r)]) other.push_back(r);
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!is_pivot_col[static_cast<std::size_t>(j)]) free.push_back(j);
+  // x_P = w0 - W x_F with W = C_RP^-1 C_RF, w0 = C_RP^-1 d_R (C_RP lower triangular).
+  const Eigen::MatrixXd c_rp = c(rows, cols);
+  const auto lower = c_rp.triangularView<Eigen::Lower>();
+  Eigen::MatrixXd w = c(rows, free);
+  lower.solveInPlace(w);
+  Eigen::VectorXd w0 = d(rows);
+  lower.solveInPlace(w0);
+  if (!w.allFinite() || !w0.allFinite() || (w.size() > 0 && w.cwiseAbs().maxCoeff() > kMaxGrowth))
+    return false;
+  // The reduced problem in x_F: M_F - M_P W and rhs - M_P w0 for M = E, C_O, G.
+  const Eigen::MatrixXd e_p = e(Eigen::indexing::all, cols);
+  Eigen::MatrixXd e_red = e(Eigen::indexing::all, free);
+  e_red.noalias() -= e_p * w;
+  Eigen::VectorXd f_red = f;
+  f_red.noalias() -= e_p * w0;
+  const Eigen::MatrixXd c_op = c(other, cols);
+  Eigen::MatrixXd c_red = c(other, free);
+  c_red.noalias() -= c_op * w;
+  Eigen::VectorXd d_red = d(other);
+  d_red.noalias() -= c_op * w0;
+  const Eigen::MatrixXd g_p = g(Eigen::indexing::all, cols);
+  Eigen::MatrixXd g_red = g(Eigen::indexing::all, free);
+  g_red.noalias() -= g_p * w;
+  Eigen::VectorXd h_red = h;
+  h_red.noalias() -= g_p * w0;
+  LseiSolver reduced;
+  reduced.set_max_iterations(max_iterations_);
+  reduced.set_rank_tolerance(rank_tolerance_);
+  Eigen::VectorXd x_free, reduced_multipliers;
+  status = reduced.solve(e_red, f_red, c_red, d_red, g_red, h_red, x_free, reduced_multipliers);
+  equality_rank_ = static_cast<int>(k) + reduced.equality_rank();
+  pivot_rows_ = static_cast<int>(k);
+  if (status != LsqStatus::kOk) return true;
+  Eigen::VectorXd x_pivot = w0;
+  x_pivot.noalias() -= w * x_free;
+  x(free) = x_free;
+  x(cols) = x_pivot;
+  // Multipliers: the reduced problem's for the other rows and G; the pivot rows' from the
+  // stationarity on the pivot columns, C_RP' l_R = E_P'(E x - f) - C_OP' l_O - G_P' l_G.
+  const auto num_other = static_cast<Eigen::Index>(other.size());
+  const Eigen::VectorXd lambda_other = reduced_multipliers.head(num_other);
+  const Eigen::VectorXd lambda_g = reduced_multipliers.tail(mg);
+  const Eigen::VectorXd residual = e * x - f;
+  Eigen::VectorXd lambda_pivot = e_p.transpose() * residual;
+  lambda_pivot.noalias() -= c_op.transpose() * lambda_other;
+  lambda_pivot.noalias() -= g_p.transpose() * lambda_g;
+  lower.transpose().solveInPlace(lambda_pivot);
+  multipliers(rows) = lambda_pivot;
+  for (Eigen::Index i = 0; i < num_other; ++i)
+    multipliers(other[static_cast<std::size_t>(i)]) = lambda_other(i);
+  multipliers.tail(mg) = lambda_g;
+  // The reduction is not orthogonal: along an unstable chain C_RP is ill-conditioned and the
+  // multipliers (through C_RP^-T) lose accuracy before x does. Stationarity of the whole
+  // problem, E'(E x - f) = C' l_C + G' l_G, decides; where it fails the orthogonal path runs.
+  const Eigen::VectorXd gradient = e.transpose() * residual;
+  const Eigen::VectorXd from_equalities = c.transpose() * multipliers.head(mc);
+  const Eigen::VectorXd from_inequalities = g.transpose() * lambda_g;
+  const double size = std::max({gradient.lpNorm<Eigen::Infinity>(),
+                                from_equalities.lpNorm<Eigen::Infinity>(),
+                                mg > 0 ? from_inequalities.lpNorm<Eigen::Infinity>() : 0.0,
+                                std::numeric_limits<double>::min()});
+  const double stationarity =
+      (gradient - from_equalities - from_inequalities).lpNorm<Eigen::Infinity>();
+  if (!(stationarity <= kStationarityTolerance * size)) {
+    x.setZero();
+    multipliers.setZero();
+    equality_rank_ = 0;
+    pivot_rows_ = 0;
+    return false;
+  }
+  return true;
+}
 
 LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
                             const Eigen::Ref<const Eigen::VectorXd>& f,
@@ -43,11 +191,14 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
   x.setZero(n);
   multipliers.setZero(mc + mg);
   equality_rank_ = 0;
+  pivot_rows_ = 0;
   if (mc > n) return LsqStatus::kTooManyEqualities;
   if (!e.allFinite() || !f.allFinite() || !c.allFinite() || !d.allFinite() || !g.allFinite() ||
       !h.allFinite())
     return LsqStatus::kNotFinite;
   const bool triangular_e = is_upper_triangular(e);
+  if (LsqStatus status = LsqStatus::kOk; solve_by_pivots(e, f, c, d, g, h, x, multipliers, status))
+    return status;
 
   if (mc == 0) {
     if (mg == 0) {

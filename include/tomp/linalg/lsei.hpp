@@ -23,7 +23,10 @@ namespace tomp::linalg {
 class LseiSolver {
  public:
   /// Passed to the inner NNLS solver (<= 0: its default).
-  void set_max_iterations(int max_iterations) noexcept { lsi_.set_max_iterations(max_iterations); }
+  void set_max_iterations(int max_iterations) noexcept {
+    max_iterations_ = max_iterations;
+    lsi_.set_max_iterations(max_iterations);
+  }
 
   /// Relative pivot threshold of the rank-revealing QR of C' (default 1e-10): a row whose
   /// pivot is below tolerance * (largest pivot) counts as dependent on the others.
@@ -49,7 +52,25 @@ class LseiSolver {
   /// The numerical rank of C found by the last solve.
   int equality_rank() const noexcept { return equality_rank_; }
 
+  /// Equality rows the last solve eliminated by triangular pivots (0: all by the orthogonal
+  /// elimination). See lsei.cpp: from 16 equality rows, when at least half of them have a
+  /// pivot (multiple shooting's continuity rows), and when the reduction stays accurate.
+  int pivot_rows() const noexcept { return pivot_rows_; }
+
  private:
+  // Eliminates the equality rows that have triangular pivots (see lsei.cpp) by variable
+  // reduction and solves the reduced problem; false (nothing written) when too few rows have
+  // pivots or the reduction grows too large, and the orthogonal elimination is used.
+  bool solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
+                       const Eigen::Ref<const Eigen::VectorXd>& f,
+                       const Eigen::Ref<const Eigen::MatrixXd>& c,
+                       const Eigen::Ref<const Eigen::VectorXd>& d,
+                       const Eigen::Ref<const Eigen::MatrixXd>& g,
+                       const Eigen::Ref<const Eigen::VectorXd>& h,
+                       Eigen::VectorXd& x,
+                       Eigen::VectorXd& multipliers,
+                       LsqStatus& status);
+
   LsiSolver lsi_;
   HftiSolver hfti_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
@@ -58,6 +79,8 @@ class LseiSolver {
   Eigen::VectorXd y_, f_tilde_, h_tilde_, y2_, lambda_g_, rhs_, permuted_d_, mu_, fw_, u_;
   Eigen::VectorXi perm_;
   int equality_rank_ = 0;
+  int pivot_rows_ = 0;
+  int max_iterations_ = 0;
   double rank_tolerance_ = 1e-10;
 };
 
