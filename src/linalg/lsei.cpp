@@ -134,9 +134,10 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   reduced.set_rank_tolerance(rank_tolerance_);
   Eigen::VectorXd x_free, reduced_multipliers;
   status = reduced.solve(e_red, f_red, c_red, d_red, g_red, h_red, x_free, reduced_multipliers);
+  // A failure is reported as the orthogonal path finds it (the statuses stay LSEI's).
+  if (status != LsqStatus::kOk) return false;
   equality_rank_ = static_cast<int>(k) + reduced.equality_rank();
   pivot_rows_ = static_cast<int>(k);
-  if (status != LsqStatus::kOk) return true;
   Eigen::VectorXd x_pivot = w0;
   x_pivot.noalias() -= w * x_free;
   x(free) = x_free;
@@ -174,6 +175,7 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
     pivot_rows_ = 0;
     return false;
   }
+  status = LsqStatus::kOk;
   return true;
 }
 

@@ -7,6 +7,8 @@
 // an HFTI least-squares problem when there are no inequality rows. A square upper-triangular E
 // (SLSQP's E = D^1/2 L') is recognized: with few equality rows its reduced triangular factor is
 // obtained by Givens rotations, with none E itself is LSI's factor (no QR in either case).
+// Many equality rows with triangular pivots (multiple shooting's continuity rows) are
+// eliminated by variable reduction instead, when that stays accurate (pivot_rows()).
 #pragma once
 
 #include <Eigen/Core>
@@ -59,8 +61,9 @@ class LseiSolver {
 
  private:
   // Eliminates the equality rows that have triangular pivots (see lsei.cpp) by variable
-  // reduction and solves the reduced problem; false (nothing written) when too few rows have
-  // pivots or the reduction grows too large, and the orthogonal elimination is used.
+  // reduction and solves the reduced problem. False, with x and the multipliers zero, when
+  // too few rows have pivots, the reduction grows too large, the reduced problem fails or
+  // its result is not accurate: then the orthogonal elimination runs.
   bool solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
                        const Eigen::Ref<const Eigen::VectorXd>& f,
                        const Eigen::Ref<const Eigen::MatrixXd>& c,
