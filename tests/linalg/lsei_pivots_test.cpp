@@ -130,7 +130,12 @@ TEST(LseiPivots, ContinuityRowsGiveTheOrthogonalSolution) {
     const Problem p = shooting_problem(rng, segments, states, controls, trial % 3, 0.8);
     ASSERT_GE(p.c.rows(), 16);  // enough rows for the pivot path
     int pivot_rows = 0;
-    if (expect_same_as_orthogonal(p, rng, 1e-9, &pivot_rows) == LsqStatus::kOk) ++solved;
+    if (expect_same_as_orthogonal(p, rng, 1e-9, &pivot_rows) != LsqStatus::kOk) {
+      // A failure (some random problems have incompatible rows) is the orthogonal path's.
+      EXPECT_EQ(pivot_rows, 0);
+      continue;
+    }
+    ++solved;
     // Every continuity row has its pivot (the node state it defines).
     EXPECT_EQ(pivot_rows, segments * states);
   }
