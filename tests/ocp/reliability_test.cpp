@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <tomp/tomp.hpp>
+#include <type_traits>
 
 namespace {
 
@@ -205,6 +206,24 @@ TEST(OcpReliability, DynamicsForgettingAnEntryNamesItAndTheState) {
     EXPECT_TRUE(contains(message, "dz[2]")) << message;
     EXPECT_TRUE(contains(message, "'v'")) << message;
   }
+}
+
+TEST(OcpReliability, DynamicsForgettingAnEntryOnDualsOnlyIsFoundByExactGradients) {
+  // The nominal run (double) writes every entry; the dual run of the exact gradients does
+  // not. Dual entries are marked in their value only (their derivatives are left from the
+  // call before), which must still find the entry.
+  const auto problem =
+      three_states([](const auto&, const auto&, const auto& u, const auto&, auto& dz) {
+        dz[0] = u[0];
+        dz[1] = u[0];
+        if constexpr (std::is_same_v<std::decay_t<decltype(u[0])>, double>) dz[2] = u[0];
+      });
+  const auto message = error_of(problem, {.gradients = GradientMethod::kExact});
+  EXPECT_TRUE(contains(message, "dynamics")) << message;
+  EXPECT_TRUE(contains(message, "dz[2]")) << message;
+  EXPECT_TRUE(contains(message, "'v'")) << message;
+  // With differences no dual runs: the solve runs to its end.
+  EXPECT_EQ(error_of(problem, {.gradients = GradientMethod::kForward}), "no InvalidArgument");
 }
 
 TEST(OcpReliability, DynamicsResizingDzNamesTheFunction) {
