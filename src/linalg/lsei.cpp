@@ -198,9 +198,9 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
   if (!e.allFinite() || !f.allFinite() || !c.allFinite() || !d.allFinite() || !g.allFinite() ||
       !h.allFinite())
     return LsqStatus::kNotFinite;
-  const bool triangular_e = is_upper_triangular(e);
   if (LsqStatus status = LsqStatus::kOk; solve_by_pivots(e, f, c, d, g, h, x, multipliers, status))
     return status;
+  const bool triangular_e = is_upper_triangular(e);
 
   if (mc == 0) {
     if (mg == 0) {
