@@ -360,13 +360,46 @@ class Integrator {
     return sum;
   }
 
+  // Scalars whose derivatives are a fixed-size array (tomp's Dual<N>): the stage sums run
+  // lane by lane over plain arrays, see form.
+  static constexpr bool kFixedLanes = requires(Scalar & s) {
+    { s.derivatives() } -> std::same_as<std::span<double, Scalar::kMaxDirections>>;
+  };
+
   // out = y + h sum_{j < kCount} coef_j k_j.
   template <const auto& kTab, int kWhich, int kRow, int kCount>
   void form(State& out, double h) const {
     const auto c = scaled_coefficients<kTab, kWhich, kRow, kCount>(h);
-    for (Eigen::Index i = 0; i < dim(); ++i) {
-      out[i] = y_[i] + increment<kTab, kWhich, kRow, kCount, false>(c, i);
+    if constexpr (kFixedLanes) {
+      for (Eigen::Index i = 0; i < dim(); ++i) form_lanes<kTab, kWhich, kRow, kCount>(c, out, i);
+    } else {
+      for (Eigen::Index i = 0; i < dim(); ++i) {
+        out[i] = y_[i] + increment<kTab, kWhich, kRow, kCount, false>(c, i);
+      }
     }
+  }
+
+  // Component i of form for fixed-lane scalars: the same operations in the same order as the
+  // scalar expression (so bit-identical), but on restrict-qualified arrays. Through the
+  // scalar's operators the compiler must assume that out may alias y or the stages and
+  // guards every vector loop with overlap checks and a scalar fallback; this was a third of
+  // the instructions of an exact-gradient run.
+  template <const auto& kTab, int kWhich, int kRow, int kCount, std::size_t kM>
+  void form_lanes(const std::array<double, kM>& c, State& out, Eigen::Index i) const {
+    constexpr auto kNz = nonzero_stages<kTab, kWhich, kRow, kCount>();
+    constexpr std::size_t kLanes = static_cast<std::size_t>(Scalar::kMaxDirections);
+    std::array<const double*, kM> stage{};
+    for (std::size_t t = 0; t < kM; ++t) {
+      stage[t] = k_[static_cast<std::size_t>(kNz.index[t])][i].derivatives().data();
+    }
+    const double* __restrict y = y_[i].derivatives().data();
+    double* __restrict o = out[i].derivatives().data();
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      double sum = stage[0][l] * c[0];
+      for (std::size_t t = 1; t < kM; ++t) sum = sum + stage[t][l] * c[t];
+      o[l] = y[l] + sum;
+    }
+    out[i].set_value(y_[i].value() + increment<kTab, kWhich, kRow, kCount, true>(c, i));
   }
 
   // One call of the user's right-hand side. dy's values are set to NaN first: an entry the
