@@ -164,6 +164,35 @@ TEST(OdeSensitivity, DualRunTakesBitwiseTheStepsAndValuesOfTheDoubleRun) {
   EXPECT_EQ(dual.y()(1).value(), plain.y()(1));
 }
 
+// The pendulum's y(T) integrated adaptively on dual numbers with every input seeded.
+template <class D>
+VectorX<D> integrate_pendulum(Method method, const IntegratorOptions& options) {
+  const VectorX<D> seeded = seed<D>(Eigen::Vector4d(kPendulumInputs.data()));
+  Integrator<D> integrator(method, options, 2);
+  integrator.reset(0.0, seeded.head(2));
+  EXPECT_EQ(integrator.advance_to(pendulum_rhs(seeded(2), seeded(3)), kEndTime),
+            IntegrationStatus::kSuccess);
+  return integrator.y();
+}
+
+TEST(OdeSensitivity, FixedLaneStageSumsAreBitwiseThoseOfTheScalarExpression) {
+  // Dual<N> forms the stage sums lane by lane on plain arrays; DynamicDual goes through
+  // the scalar operators. Both must give the same bits, value and derivatives, for every
+  // method (fixed steps for RK4).
+  for (const Method method : {Method::kRk4, Method::kRkf45, Method::kDopri5, Method::kDop853}) {
+    SCOPED_TRACE(::testing::Message() << "method " << static_cast<int>(method));
+    const IntegratorOptions options = method == Method::kRk4
+                                          ? IntegratorOptions{.fixed_step = 1.0 / 64.0}
+                                          : IntegratorOptions{.rtol = 1e-9, .atol = 1e-9};
+    const VectorX<Dual<4>> lanes = integrate_pendulum<Dual<4>>(method, options);
+    const VectorX<DynamicDual<8>> scalar = integrate_pendulum<DynamicDual<8>>(method, options);
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      EXPECT_EQ(lanes(i).value(), scalar(i).value());
+      for (int d = 0; d < 4; ++d) EXPECT_EQ(lanes(i).derivative(d), scalar(i).derivative(d));
+    }
+  }
+}
+
 // The pendulum's y(T) replayed on the frozen steps for inputs (theta0, omega0, a, c).
 template <class S>
 Eigen::Matrix<S, Eigen::Dynamic, 1> replay_pendulum(const std::array<S, 4>& inputs,
