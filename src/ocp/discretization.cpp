@@ -121,7 +121,15 @@ Discretization::Discretization(const Problem& problem,
   }
   for (const auto& state : problem.states()) {
     const bool bounded = std::isfinite(state.options.lower) || std::isfinite(state.options.upper);
-    state_grids_.push_back(bounded ? grid_of(0, state.name + " bounds") : std::vector<double>{});
+    auto grid = bounded ? grid_of(0, state.name + " bounds") : std::vector<double>{};
+    // At an end where the state's value is fixed (and within its bounds: Problem::validate)
+    // the bound holds by itself. Its row there would be constant (at a) or a copy of the
+    // final condition's (at b): degenerate active constraints, on which SLSQP's QP
+    // multipliers are not unique and the KKT test could not pass (a lander with h >= 0 and
+    // h(b) = 0 crawled for 400 iterations at its optimum).
+    if (state.options.initial && !grid.empty() && grid.front() == 0.0) grid.erase(grid.begin());
+    if (state.options.final && !grid.empty() && grid.back() == 1.0) grid.pop_back();
+    state_grids_.push_back(std::move(grid));
     samples_.insert(samples_.end(), state_grids_.back().begin(), state_grids_.back().end());
   }
   std::sort(samples_.begin(), samples_.end());

@@ -36,7 +36,8 @@ class Discretization {
   const std::vector<double>& path_grid(int p) const {
     return path_grids_[static_cast<std::size_t>(p)];
   }
-  /// The communication grid of state i's bounds (empty for an unbounded state).
+  /// The communication grid of state i's bounds (empty for an unbounded state), without
+  /// the end points where the state's value is fixed (the bound holds there by itself).
   const std::vector<double>& state_grid(int i) const {
     return state_grids_[static_cast<std::size_t>(i)];
   }

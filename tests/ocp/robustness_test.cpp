@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <tomp/tomp.hpp>
@@ -193,6 +194,41 @@ TEST(OcpRobustness, TrialPointsOutsideTheDomainShrinkTheStep) {
   const auto poor = tomp::ocp::solve(domain_problem(0.0), options);
   ASSERT_EQ(poor.status, SolveStatus::kConverged) << poor.brief_report() << "\n" << poor.message;
   EXPECT_NEAR(poor.objective, good.objective, 1e-6 * std::abs(good.objective));
+}
+
+// A lander: minimum fuel to a soft touchdown at a free final time, h' = v, v' = u - 1.5,
+// 0 <= u <= 3, (h, v) from (10, -2) to (0, 0); free fall, then full thrust: J = sqrt(68).
+// With `altitude_bound`, h >= 0 as a state bound: at the final time it is the final
+// condition h(b) = 0 again, a degenerate pair of active rows.
+Problem lander(bool altitude_bound) {
+  Problem p;
+  p.add_state("h",
+              {.initial = 10.0,
+               .final = 0.0,
+               .lower = altitude_bound ? 0.0 : -std::numeric_limits<double>::infinity()});
+  p.add_state("v", {.initial = -2.0, .final = 0.0});
+  p.add_control("u", {.lower = 0.0, .upper = 3.0, .guess = 1.5, .knots = 41});
+  const auto tf = p.add_parameter("tf", {.guess = 5.0, .lower = 0.1, .upper = 20.0});
+  p.set_final_time(tf);
+  p.set_dynamics([](const auto&, const auto& z, const auto& u, const auto&, auto& dz) {
+    dz[0] = z[1];
+    dz[1] = u[0] - 1.5;
+  });
+  p.set_lagrange_cost([](const auto&, const auto&, const auto& u, const auto&) { return u[0]; });
+  return p;
+}
+
+TEST(OcpRobustness, StateBoundAtAnEndWhereTheStateIsFixedIsNotADegenerateRow) {
+  // The bound's sample at b repeated the row of h(b) = 0: SLSQP reached the optimum in 15
+  // iterations, then crawled at it for 400 more (QP multipliers ~1e14, KKT measure 1e-2).
+  // The bound holds by itself where the state is fixed, so it has no row there.
+  const auto free = tomp::ocp::solve(lander(false), SolveOptions{});
+  const auto bounded = tomp::ocp::solve(lander(true), SolveOptions{});
+  ASSERT_EQ(free.status, SolveStatus::kConverged) << free.brief_report();
+  ASSERT_EQ(bounded.status, SolveStatus::kConverged) << bounded.brief_report();
+  EXPECT_NEAR(bounded.objective, std::sqrt(68.0), 2e-3);  // 40 linear pieces for a switch
+  EXPECT_NEAR(bounded.objective, free.objective, 1e-7);
+  EXPECT_LE(bounded.iterations, 2 * free.iterations) << bounded.brief_report();
 }
 
 TEST(OcpRobustness, CallbackStopsTheSolve) {
