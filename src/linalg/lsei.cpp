@@ -77,6 +77,30 @@ void find_pivots(const Eigen::Ref<const Eigen::MatrixXd>& c,
   }
 }
 
+// Inequality rows that depend on the equality rows: row i of G, reduced to the null space of
+// C (G x >= h becomes g_reduced y >= h_reduced there), falls below `tolerance` of its own norm.
+// Such a row reads 0 >= h_reduced(i): the equalities imply it (up to their accuracy, the test
+// of dependent equality rows) or contradict it (false). An implied row is cleared: kept, its
+// rounding residue of relative size ~1e-16 would be a row whose LDP multiplier is huge (1e14:
+// a state bound or path constraint sampled where a final condition fixes the same state)
+// and whose step is garbage. `scale`: the size of the equalities' particular solution.
+bool clear_dependent_rows(const Eigen::Ref<const Eigen::MatrixXd>& g,
+                          const Eigen::Ref<const Eigen::VectorXd>& h,
+                          double particular_norm,
+                          double tolerance,
+                          Eigen::Ref<Eigen::MatrixXd> g_reduced,
+                          Eigen::Ref<Eigen::VectorXd> h_reduced) {
+  for (Eigen::Index i = 0; i < g.rows(); ++i) {
+    const double norm = g.row(i).norm();
+    if (!(norm > 0.0) || g_reduced.row(i).norm() > tolerance * norm) continue;
+    const double scale = std::abs(h(i)) + norm * particular_norm;
+    if (h_reduced(i) > std::max(1e-8, 10.0 * tolerance) * scale + 1e-14) return false;
+    g_reduced.row(i).setZero();
+    h_reduced(i) = std::min(h_reduced(i), 0.0);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
@@ -129,6 +153,8 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   g_red.noalias() -= g_p * w;
   Eigen::VectorXd h_red = h;
   h_red.noalias() -= g_p * w0;
+  // Rows implied by the pivot rows alone; a contradiction is the orthogonal path's to report.
+  if (!clear_dependent_rows(g, h, w0.norm(), rank_tolerance_, g_red, h_red)) return false;
   LseiSolver reduced;
   reduced.set_max_iterations(max_iterations_);
   reduced.set_rank_tolerance(rank_tolerance_);
@@ -294,6 +320,8 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
       h_tilde_ = h;
       h_tilde_.noalias() -= gt_.topRows(rank).transpose() * y_.head(rank);
       g2_ = gt_.bottomRows(free).transpose();
+      if (!clear_dependent_rows(g, h, y1_norm, rank_tolerance_, g2_, h_tilde_))
+        return LsqStatus::kIncompatible;
     }
     if (mg > 0 && triangular_e && 4 * mc <= free) {
       // W = P' E Q S upper triangular, S moving the rank range-space columns last:

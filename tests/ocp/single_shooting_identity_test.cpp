@@ -7,7 +7,9 @@
 // correction, and for SLSQP's sizing of B (SlsqpOptions::self_scaling), which change the
 // iterates by design; and for the QP on a screened working set of inequality rows
 // (linalg::ScreenedLseiSolver), which changes them by rounding only: every iteration count
-// stayed, x moved by <= 4e-13 (6e-8 with forward differences)).
+// stayed, x moved by <= 4e-13 (6e-8 with forward differences); and for LSEI's clearing of
+// inequality rows implied by the equality rows, by rounding only: S1 moved by 1.6e-13 in the
+// same 9 iterations, every other case stayed bit-identical).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
