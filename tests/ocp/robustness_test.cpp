@@ -198,14 +198,15 @@ TEST(OcpRobustness, TrialPointsOutsideTheDomainShrinkTheStep) {
 
 // A lander: minimum fuel to a soft touchdown at a free final time, h' = v, v' = u - 1.5,
 // 0 <= u <= 3, (h, v) from (10, -2) to (0, 0); free fall, then full thrust: J = sqrt(68).
-// With `altitude_bound`, h >= 0 as a state bound: at the final time it is the final
+// h >= 0 as a state bound or as a path constraint: at the final time either is the final
 // condition h(b) = 0 again, a degenerate pair of active rows.
-Problem lander(bool altitude_bound) {
+enum class Altitude { kFree, kStateBound, kPathConstraint };
+Problem lander(Altitude altitude) {
   Problem p;
-  p.add_state("h",
-              {.initial = 10.0,
-               .final = 0.0,
-               .lower = altitude_bound ? 0.0 : -std::numeric_limits<double>::infinity()});
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  p.add_state(
+      "h",
+      {.initial = 10.0, .final = 0.0, .lower = altitude == Altitude::kStateBound ? 0.0 : -kInf});
   p.add_state("v", {.initial = -2.0, .final = 0.0});
   p.add_control("u", {.lower = 0.0, .upper = 3.0, .guess = 1.5, .knots = 41});
   const auto tf = p.add_parameter("tf", {.guess = 5.0, .lower = 0.1, .upper = 20.0});
@@ -215,20 +216,29 @@ Problem lander(bool altitude_bound) {
     dz[1] = u[0] - 1.5;
   });
   p.set_lagrange_cost([](const auto&, const auto&, const auto& u, const auto&) { return u[0]; });
+  if (altitude == Altitude::kPathConstraint) {
+    p.add_path_constraint("altitude",
+                          [](const auto&, const auto& z, const auto&, const auto&) { return z[0]; },
+                          {.lower = 0.0});
+  }
   return p;
 }
 
-TEST(OcpRobustness, StateBoundAtAnEndWhereTheStateIsFixedIsNotADegenerateRow) {
+TEST(OcpRobustness, ACopyOfTheFinalConditionIsNotADegenerateRow) {
   // The bound's sample at b repeated the row of h(b) = 0: SLSQP reached the optimum in 15
   // iterations, then crawled at it for 400 more (QP multipliers ~1e14, KKT measure 1e-2).
-  // The bound holds by itself where the state is fixed, so it has no row there.
-  const auto free = tomp::ocp::solve(lander(false), SolveOptions{});
-  const auto bounded = tomp::ocp::solve(lander(true), SolveOptions{});
+  // A state bound has no row where the state is fixed; a path constraint's copy of an
+  // equality row is cleared in the QP.
+  const auto free = tomp::ocp::solve(lander(Altitude::kFree), SolveOptions{});
   ASSERT_EQ(free.status, SolveStatus::kConverged) << free.brief_report();
-  ASSERT_EQ(bounded.status, SolveStatus::kConverged) << bounded.brief_report();
-  EXPECT_NEAR(bounded.objective, std::sqrt(68.0), 2e-3);  // 40 linear pieces for a switch
-  EXPECT_NEAR(bounded.objective, free.objective, 1e-7);
-  EXPECT_LE(bounded.iterations, 2 * free.iterations) << bounded.brief_report();
+  EXPECT_NEAR(free.objective, std::sqrt(68.0), 2e-3);  // 40 linear pieces for a switch
+  for (const Altitude altitude : {Altitude::kStateBound, Altitude::kPathConstraint}) {
+    SCOPED_TRACE(::testing::Message() << "altitude " << static_cast<int>(altitude));
+    const auto bounded = tomp::ocp::solve(lander(altitude), SolveOptions{});
+    ASSERT_EQ(bounded.status, SolveStatus::kConverged) << bounded.brief_report();
+    EXPECT_NEAR(bounded.objective, free.objective, 1e-7);
+    EXPECT_LE(bounded.iterations, 2 * free.iterations) << bounded.brief_report();
+  }
 }
 
 TEST(OcpRobustness, CallbackStopsTheSolve) {
