@@ -83,7 +83,7 @@ void find_pivots(const Eigen::Ref<const Eigen::MatrixXd>& c,
 // of dependent equality rows) or contradict it (false). An implied row is cleared: kept, its
 // rounding residue of relative size ~1e-16 would be a row whose LDP multiplier is huge (1e14:
 // a state bound or path constraint sampled where a final condition fixes the same state)
-// and whose step is garbage. `scale`: the size of the equalities' particular solution.
+// and whose step is garbage. particular_norm: the size of the equalities' particular solution.
 bool clear_dependent_rows(const Eigen::Ref<const Eigen::MatrixXd>& g,
                           const Eigen::Ref<const Eigen::VectorXd>& h,
                           double particular_norm,
