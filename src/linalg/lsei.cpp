@@ -101,6 +101,86 @@ bool clear_dependent_rows(const Eigen::Ref<const Eigen::MatrixXd>& g,
   return true;
 }
 
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Below this share of nonzeros a product M_P W runs over the nonzeros of M_P (rows of W
+// added to rows of the result) instead of as a dense GEMM, which is several times faster per
+// operation but multiplies every zero.
+constexpr double kSparseShare = 0.125;
+
+// W = C_RP^-1 C_RF and w0 = C_RP^-1 d_R by forward substitution over the nonzeros of the
+// lower-triangular C_RP: row i of W is (C_RF row i - sum over j < i of C_RP(i, j) W row j) /
+// C_RP(i, i). The continuity rows of multiple shooting couple a node only to the node
+// before it, so C_RP is banded and this costs O(k * band * (n - k)) where a dense
+// triangular solve costs O(k^2 (n - k)). (The same operations as the dense solve, without
+// the exact zeros; only the order of the sums differs.)
+void solve_lower_sparse(const Eigen::Ref<const Eigen::MatrixXd>& c,
+                        const Eigen::Ref<const Eigen::VectorXd>& d,
+                        const std::vector<Eigen::Index>& rows,
+                        const std::vector<Eigen::Index>& cols,
+                        const std::vector<Eigen::Index>& free,
+                        RowMajorMatrix& w,
+                        Eigen::VectorXd& w0) {
+  const auto k = static_cast<Eigen::Index>(rows.size());
+  const auto num_free = static_cast<Eigen::Index>(free.size());
+  w.resize(k, num_free);
+  w0.resize(k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Index r = rows[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j < num_free; ++j) w(i, j) = c(r, free[static_cast<std::size_t>(j)]);
+    double rhs = d(r);
+    for (Eigen::Index j = 0; j < i; ++j) {
+      const double entry = c(r, cols[static_cast<std::size_t>(j)]);
+      if (entry == 0.0) continue;
+      w.row(i) -= entry * w.row(j);
+      rhs -= entry * w0(j);
+    }
+    const double pivot = c(r, cols[static_cast<std::size_t>(i)]);
+    w.row(i) /= pivot;
+    w0(i) = rhs / pivot;
+  }
+}
+
+// out -= M(selected rows, cols) W for the rows of M listed in `m_rows` (all rows when
+// null): over the nonzeros of M_P when they are few (bound rows have one nonzero, and
+// mostly not in a pivot column), else a dense product.
+void subtract_product(const Eigen::Ref<const Eigen::MatrixXd>& m,
+                      const std::vector<Eigen::Index>* m_rows,
+                      const std::vector<Eigen::Index>& cols,
+                      const RowMajorMatrix& w,
+                      Eigen::MatrixXd& out) {
+  const Eigen::Index num_rows =
+      m_rows == nullptr ? m.rows() : static_cast<Eigen::Index>(m_rows->size());
+  const auto k = static_cast<Eigen::Index>(cols.size());
+  if (num_rows == 0 || k == 0 || w.cols() == 0) return;
+  auto row_of = [&](Eigen::Index i) {
+    return m_rows == nullptr ? i : (*m_rows)[static_cast<std::size_t>(i)];
+  };
+  Eigen::Index nonzeros = 0;
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const Eigen::Index col = cols[static_cast<std::size_t>(j)];
+    for (Eigen::Index i = 0; i < num_rows; ++i) nonzeros += m(row_of(i), col) != 0.0;
+  }
+  if (static_cast<double>(nonzeros) >= kSparseShare * static_cast<double>(num_rows * k)) {
+    Eigen::MatrixXd m_p(num_rows, k);
+    for (Eigen::Index j = 0; j < k; ++j) {
+      const Eigen::Index col = cols[static_cast<std::size_t>(j)];
+      for (Eigen::Index i = 0; i < num_rows; ++i) m_p(i, j) = m(row_of(i), col);
+    }
+    out.noalias() -= m_p * w;
+    return;
+  }
+  RowMajorMatrix product = RowMajorMatrix::Zero(num_rows, w.cols());
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const Eigen::Index col = cols[static_cast<std::size_t>(j)];
+    for (Eigen::Index i = 0; i < num_rows; ++i) {
+      const double entry = m(row_of(i), col);
+      if (entry != 0.0) product.row(i) += entry * w.row(j);
+    }
+  }
+  out -= product;
+}
+
 }  // namespace
 
 bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
@@ -129,12 +209,9 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   for (Eigen::Index j = 0; j < n; ++j)
     if (!is_pivot_col[static_cast<std::size_t>(j)]) free.push_back(j);
   // x_P = w0 - W x_F with W = C_RP^-1 C_RF, w0 = C_RP^-1 d_R (C_RP lower triangular).
-  const Eigen::MatrixXd c_rp = c(rows, cols);
-  const auto lower = c_rp.triangularView<Eigen::Lower>();
-  Eigen::MatrixXd w = c(rows, free);
-  lower.solveInPlace(w);
-  Eigen::VectorXd w0 = d(rows);
-  lower.solveInPlace(w0);
+  RowMajorMatrix w;
+  Eigen::VectorXd w0;
+  solve_lower_sparse(c, d, rows, cols, free, w, w0);
   if (!w.allFinite() || !w0.allFinite() || (w.size() > 0 && w.cwiseAbs().maxCoeff() > kMaxGrowth))
     return false;
   // The reduced problem in x_F: M_F - M_P W and rhs - M_P w0 for M = E, C_O, G.
@@ -145,12 +222,12 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   f_red.noalias() -= e_p * w0;
   const Eigen::MatrixXd c_op = c(other, cols);
   Eigen::MatrixXd c_red = c(other, free);
-  c_red.noalias() -= c_op * w;
+  subtract_product(c, &other, cols, w, c_red);
   Eigen::VectorXd d_red = d(other);
   d_red.noalias() -= c_op * w0;
   const Eigen::MatrixXd g_p = g(Eigen::indexing::all, cols);
   Eigen::MatrixXd g_red = g(Eigen::indexing::all, free);
-  g_red.noalias() -= g_p * w;
+  subtract_product(g, nullptr, cols, w, g_red);
   Eigen::VectorXd h_red = h;
   h_red.noalias() -= g_p * w0;
   // Rows implied by the pivot rows alone; a contradiction is the orthogonal path's to report.
@@ -177,7 +254,16 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   Eigen::VectorXd lambda_pivot = e_p.transpose() * residual;
   lambda_pivot.noalias() -= c_op.transpose() * lambda_other;
   lambda_pivot.noalias() -= g_p.transpose() * lambda_g;
-  lower.transpose().solveInPlace(lambda_pivot);
+  // C_RP' is upper triangular: back substitution over its nonzeros.
+  for (Eigen::Index i = k - 1; i >= 0; --i) {
+    const Eigen::Index col = cols[static_cast<std::size_t>(i)];
+    double sum = lambda_pivot(i);
+    for (Eigen::Index j = i + 1; j < k; ++j) {
+      const double entry = c(rows[static_cast<std::size_t>(j)], col);
+      if (entry != 0.0) sum -= entry * lambda_pivot(j);
+    }
+    lambda_pivot(i) = sum / c(rows[static_cast<std::size_t>(i)], col);
+  }
   multipliers(rows) = lambda_pivot;
   for (Eigen::Index i = 0; i < num_other; ++i)
     multipliers(other[static_cast<std::size_t>(i)]) = lambda_other(i);
