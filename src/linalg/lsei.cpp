@@ -194,37 +194,52 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
                                  LsqStatus& status) {
   const Eigen::Index n = e.cols(), mc = c.rows(), mg = g.rows();
   if (mc < kMinPivotRows) return false;
-  std::vector<Eigen::Index> rows, cols;
-  find_pivots(c, rows, cols);
+  const bool reuse = reuse_ && reduction_valid_ && e_red_.rows() == n &&
+                     c_red_.rows() + static_cast<Eigen::Index>(pivot_row_list_.size()) == mc;
+  if (!reuse) {
+    reduction_valid_ = false;
+    reduced_qr_valid_ = false;
+    find_pivots(c, pivot_row_list_, pivot_cols_);
+    const auto num_pivots = static_cast<Eigen::Index>(pivot_row_list_.size());
+    if (2 * num_pivots < mc || num_pivots >= n) return false;
+    // The other rows and the free columns.
+    std::vector<char> is_pivot_row(static_cast<std::size_t>(mc), 0);
+    std::vector<char> is_pivot_col(static_cast<std::size_t>(n), 0);
+    for (const Eigen::Index r : pivot_row_list_) is_pivot_row[static_cast<std::size_t>(r)] = 1;
+    for (const Eigen::Index j : pivot_cols_) is_pivot_col[static_cast<std::size_t>(j)] = 1;
+    other_rows_.clear();
+    free_cols_.clear();
+    for (Eigen::Index r = 0; r < mc; ++r)
+      if (!is_pivot_row[static_cast<std::size_t>(r)]) other_rows_.push_back(r);
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!is_pivot_col[static_cast<std::size_t>(j)]) free_cols_.push_back(j);
+    // x_P = w0 - W x_F with W = C_RP^-1 C_RF, w0 = C_RP^-1 d_R (C_RP lower triangular).
+    solve_lower_sparse(c, d, pivot_row_list_, pivot_cols_, free_cols_, pivot_w_, pivot_w0_);
+    if (!pivot_w_.allFinite() || !pivot_w0_.allFinite() ||
+        (pivot_w_.size() > 0 && pivot_w_.cwiseAbs().maxCoeff() > kMaxGrowth))
+      return false;
+    // The reduced problem in x_F: M_F - M_P W and rhs - M_P w0 for M = E, C_O (G below).
+    e_p_ = e(Eigen::indexing::all, pivot_cols_);
+    e_red_ = e(Eigen::indexing::all, free_cols_);
+    e_red_.noalias() -= e_p_ * pivot_w_;
+    f_red_ = f;
+    f_red_.noalias() -= e_p_ * pivot_w0_;
+    c_op_ = c(other_rows_, pivot_cols_);
+    c_red_ = c(other_rows_, free_cols_);
+    subtract_product(c, &other_rows_, pivot_cols_, pivot_w_, c_red_);
+    d_red_ = d(other_rows_);
+    d_red_.noalias() -= c_op_ * pivot_w0_;
+    reduction_valid_ = true;
+  }
+  const std::vector<Eigen::Index>& rows = pivot_row_list_;
+  const std::vector<Eigen::Index>& cols = pivot_cols_;
+  const std::vector<Eigen::Index>& other = other_rows_;
+  const std::vector<Eigen::Index>& free = free_cols_;
+  const RowMajorMatrix& w = pivot_w_;
+  const Eigen::VectorXd& w0 = pivot_w0_;
+  const Eigen::MatrixXd& e_p = e_p_;
+  const Eigen::MatrixXd& c_op = c_op_;
   const auto k = static_cast<Eigen::Index>(rows.size());
-  if (2 * k < mc || k >= n) return false;
-  // The other rows and the free columns.
-  std::vector<char> is_pivot_row(static_cast<std::size_t>(mc), 0);
-  std::vector<char> is_pivot_col(static_cast<std::size_t>(n), 0);
-  for (const Eigen::Index r : rows) is_pivot_row[static_cast<std::size_t>(r)] = 1;
-  for (const Eigen::Index j : cols) is_pivot_col[static_cast<std::size_t>(j)] = 1;
-  std::vector<Eigen::Index> other, free;
-  for (Eigen::Index r = 0; r < mc; ++r)
-    if (!is_pivot_row[static_cast<std::size_t>(r)]) other.push_back(r);
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (!is_pivot_col[static_cast<std::size_t>(j)]) free.push_back(j);
-  // x_P = w0 - W x_F with W = C_RP^-1 C_RF, w0 = C_RP^-1 d_R (C_RP lower triangular).
-  RowMajorMatrix w;
-  Eigen::VectorXd w0;
-  solve_lower_sparse(c, d, rows, cols, free, w, w0);
-  if (!w.allFinite() || !w0.allFinite() || (w.size() > 0 && w.cwiseAbs().maxCoeff() > kMaxGrowth))
-    return false;
-  // The reduced problem in x_F: M_F - M_P W and rhs - M_P w0 for M = E, C_O, G.
-  const Eigen::MatrixXd e_p = e(Eigen::indexing::all, cols);
-  Eigen::MatrixXd e_red = e(Eigen::indexing::all, free);
-  e_red.noalias() -= e_p * w;
-  Eigen::VectorXd f_red = f;
-  f_red.noalias() -= e_p * w0;
-  const Eigen::MatrixXd c_op = c(other, cols);
-  Eigen::MatrixXd c_red = c(other, free);
-  subtract_product(c, &other, cols, w, c_red);
-  Eigen::VectorXd d_red = d(other);
-  d_red.noalias() -= c_op * w0;
   const Eigen::MatrixXd g_p = g(Eigen::indexing::all, cols);
   Eigen::MatrixXd g_red = g(Eigen::indexing::all, free);
   subtract_product(g, nullptr, cols, w, g_red);
@@ -232,14 +247,41 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   h_red.noalias() -= g_p * w0;
   // Rows implied by the pivot rows alone; a contradiction is the orthogonal path's to report.
   if (!clear_dependent_rows(g, h, w0.norm(), rank_tolerance_, g_red, h_red)) return false;
-  LseiSolver reduced;
-  reduced.set_max_iterations(max_iterations_);
-  reduced.set_rank_tolerance(rank_tolerance_);
   Eigen::VectorXd x_free, reduced_multipliers;
-  status = reduced.solve(e_red, f_red, c_red, d_red, g_red, h_red, x_free, reduced_multipliers);
+  int reduced_rank = 0;
+  if (other.empty() && mg > 0 && e_red_.allFinite() && f_red_.allFinite()) {
+    // No equality rows left: the reduced problem is an LSI problem, min ||E_red x_F -
+    // f_red|| s.t. G_red x_F >= h_red, whose QR factorization of E_red serves every G.
+    // (What LSEI without equality rows does: LsiSolver::solve, factorization and
+    // solve_triangular.)
+    if (!reduced_qr_valid_) {
+      reduced_qr_.compute(e_red_);
+      f_hat_ = f_red_;
+      f_hat_.applyOnTheLeft(reduced_qr_.householderQ().adjoint());
+      const Eigen::Index num_free = e_red_.cols();
+      reduced_tail_ = e_red_.rows() > num_free ? f_hat_.tail(e_red_.rows() - num_free).norm() : 0.0;
+      reduced_qr_valid_ = true;
+    }
+    const Eigen::Index num_free = e_red_.cols();
+    reduced_lsi_.set_max_iterations(max_iterations_);
+    status = reduced_lsi_.solve_triangular(reduced_qr_.matrixQR().topLeftCorner(num_free, num_free),
+                                           f_hat_.head(num_free),
+                                           reduced_tail_,
+                                           g_red,
+                                           h_red,
+                                           x_free,
+                                           reduced_multipliers);
+  } else {
+    LseiSolver reduced;
+    reduced.set_max_iterations(max_iterations_);
+    reduced.set_rank_tolerance(rank_tolerance_);
+    status =
+        reduced.solve(e_red_, f_red_, c_red_, d_red_, g_red, h_red, x_free, reduced_multipliers);
+    reduced_rank = reduced.equality_rank();
+  }
   // A failure is reported as the orthogonal path finds it (the statuses stay LSEI's).
   if (status != LsqStatus::kOk) return false;
-  equality_rank_ = static_cast<int>(k) + reduced.equality_rank();
+  equality_rank_ = static_cast<int>(k) + reduced_rank;
   pivot_rows_ = static_cast<int>(k);
   Eigen::VectorXd x_pivot = w0;
   x_pivot.noalias() -= w * x_free;
@@ -291,6 +333,20 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
   return true;
 }
 
+LsqStatus LseiSolver::solve_with_same_equalities(const Eigen::Ref<const Eigen::MatrixXd>& e,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& f,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& c,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& d,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& g,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& h,
+                                                 Eigen::VectorXd& x,
+                                                 Eigen::VectorXd& multipliers) {
+  reuse_ = true;
+  const LsqStatus status = solve(e, f, c, d, g, h, x, multipliers);
+  reuse_ = false;
+  return status;
+}
+
 LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
                             const Eigen::Ref<const Eigen::VectorXd>& f,
                             const Eigen::Ref<const Eigen::MatrixXd>& c,
@@ -306,6 +362,7 @@ LsqStatus LseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
   multipliers.setZero(mc + mg);
   equality_rank_ = 0;
   pivot_rows_ = 0;
+  if (!reuse_) reduction_valid_ = false;  // E, f, C or d may have changed
   if (mc > n) return LsqStatus::kTooManyEqualities;
   if (!e.allFinite() || !f.allFinite() || !c.allFinite() || !d.allFinite() || !g.allFinite() ||
       !h.allFinite())

@@ -16,10 +16,20 @@ LsqStatus ScreenedLseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
   const Eigen::Index mc = c.rows();
   const Eigen::Index mg = g.rows();
   const auto rows = static_cast<std::size_t>(mg);
+  // The rounds differ only in G's rows: after the first, LSEI reuses its elimination of the
+  // equality rows (LseiSolver::solve_with_same_equalities, bit for bit the same results).
+  bool first = true;
+  auto lsei = [&](const auto& g_rows, const auto& h_rows, Eigen::VectorXd& lambda) {
+    const LsqStatus status =
+        first ? lsei_.solve(e, f, c, d, g_rows, h_rows, x, lambda)
+              : lsei_.solve_with_same_equalities(e, f, c, d, g_rows, h_rows, x, lambda);
+    first = false;
+    return status;
+  };
   auto solve_all = [&] {
     rounds_ += 1;
     working_rows_ = mg;
-    const LsqStatus status = lsei_.solve(e, f, c, d, g, h, x, multipliers);
+    const LsqStatus status = lsei(g, h, multipliers);
     active_.assign(rows, 0);
     if (status == LsqStatus::kOk) {
       for (std::size_t i = 0; i < rows; ++i)
@@ -51,7 +61,7 @@ LsqStatus ScreenedLseiSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& e,
     g_work_ = g(rows_, Eigen::indexing::all);  // gathered column by column (column-major)
     h_work_ = h(rows_);
     ++rounds_;
-    const LsqStatus status = lsei_.solve(e, f, c, d, g_work_, h_work_, x, lambda_work_);
+    const LsqStatus status = lsei(g_work_, h_work_, lambda_work_);
     // A failure may be the subset's own (say the least-squares path without inequality
     // rows): the full problem decides the status.
     if (status != LsqStatus::kOk) return solve_all();

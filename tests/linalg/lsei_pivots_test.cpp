@@ -167,6 +167,68 @@ TEST(LseiPivots, AnUnstableChainStaysAccurate) {
   EXPECT_GE(fallbacks, 1);  // the longest chains are left to the orthogonal path
 }
 
+TEST(LseiPivots, SameEqualitiesWithOtherRowsGiveTheSolveBitForBit) {
+  // solve_with_same_equalities() reuses the reduction of E, f, C, d: the results for a new
+  // G must be those of a fresh solve, exactly. Without final rows the reduced problem is an
+  // LSI problem (its QR factorization is reused too), with them a reduced LSEI problem.
+  std::mt19937 rng(2024);
+  for (const int final_rows : {0, 2}) {
+    SCOPED_TRACE(final_rows);
+    const Problem p = shooting_problem(rng, 12, 3, 2, final_rows, 0.8);
+    const Eigen::Index n = p.e.cols();
+    // Two working sets of G's rows: the general rows and the lower bounds, then all rows.
+    const Eigen::MatrixXd g1 = p.g.topRows(3 + n);
+    const Eigen::VectorXd h1 = p.h.head(3 + n);
+    LseiSolver reusing, fresh;
+    Eigen::VectorXd x, multipliers, x_ref, multipliers_ref;
+    ASSERT_EQ(reusing.solve(p.e, p.f, p.c, p.d, g1, h1, x, multipliers), LsqStatus::kOk);
+    EXPECT_EQ(reusing.pivot_rows(), 36);
+    const LsqStatus status =
+        reusing.solve_with_same_equalities(p.e, p.f, p.c, p.d, p.g, p.h, x, multipliers);
+    const LsqStatus status_ref = fresh.solve(p.e, p.f, p.c, p.d, p.g, p.h, x_ref, multipliers_ref);
+    ASSERT_EQ(status, LsqStatus::kOk);
+    EXPECT_EQ(status, status_ref);
+    EXPECT_EQ(reusing.pivot_rows(), fresh.pivot_rows());
+    EXPECT_EQ(reusing.equality_rank(), fresh.equality_rank());
+    EXPECT_TRUE((x.array() == x_ref.array()).all());
+    EXPECT_TRUE((multipliers.array() == multipliers_ref.array()).all());
+    // And after a plain solve of another problem nothing stale is reused.
+    const Problem q = shooting_problem(rng, 12, 3, 2, final_rows, 0.8);
+    ASSERT_EQ(reusing.solve(q.e, q.f, q.c, q.d, q.g, q.h, x, multipliers), LsqStatus::kOk);
+    ASSERT_EQ(fresh.solve(q.e, q.f, q.c, q.d, q.g, q.h, x_ref, multipliers_ref), LsqStatus::kOk);
+    EXPECT_TRUE((x.array() == x_ref.array()).all());
+  }
+}
+
+TEST(LseiPivots, NodeStatesLastGiveTheOrthogonalSolution) {
+  // The layout of tomp's multiple shooting, x = [controls | node states]: the pivot columns
+  // are the last ones. The same problem as shooting_problem's with its columns permuted.
+  std::mt19937 rng(17);
+  const int segments = 10, states = 4, controls = 2;
+  Problem p = shooting_problem(rng, segments, states, controls, 2, 0.8);
+  const int block = states + controls;
+  const int n = segments * block;
+  Eigen::VectorXi perm(n);  // new position of old column j
+  int next_control = 0, next_state = segments * controls;
+  for (int k = 0; k < segments; ++k) {
+    for (int j = 0; j < controls; ++j) perm(k * block + j) = next_control++;
+    for (int i = 0; i < states; ++i) perm(k * block + controls + i) = next_state++;
+  }
+  const Eigen::PermutationMatrix<Eigen::Dynamic> columns(perm);
+  // E stays upper triangular only in the old order: use a QR of E P' as the new E.
+  const Eigen::MatrixXd permuted_e = p.e * columns.transpose();
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(permuted_e);
+  const Eigen::MatrixXd r = qr.matrixQR().triangularView<Eigen::Upper>();
+  Eigen::VectorXd qf = qr.householderQ().adjoint() * p.f;
+  p.e = r;
+  p.f = qf;
+  p.c = p.c * columns.transpose();
+  p.g = p.g * columns.transpose();
+  int pivot_rows = 0;
+  EXPECT_EQ(expect_same_as_orthogonal(p, rng, 1e-9, &pivot_rows), LsqStatus::kOk);
+  EXPECT_EQ(pivot_rows, segments * states);
+}
+
 TEST(LseiPivots, InconsistentFinalRowsAreReportedAsByTheOrthogonalPath) {
   std::mt19937 rng(3);
   Problem p = shooting_problem(rng, 8, 2, 1, 0, 0.8);

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/QR>
+#include <vector>
 
 #include "tomp/linalg/hfti.hpp"
 #include "tomp/linalg/lsi.hpp"
@@ -28,6 +29,7 @@ class LseiSolver {
   void set_max_iterations(int max_iterations) noexcept {
     max_iterations_ = max_iterations;
     lsi_.set_max_iterations(max_iterations);
+    reduced_lsi_.set_max_iterations(max_iterations);
   }
 
   /// Relative pivot threshold of the rank-revealing QR of C' (default 1e-10): a row whose
@@ -51,6 +53,20 @@ class LseiSolver {
                   Eigen::VectorXd& x,
                   Eigen::VectorXd& multipliers);
 
+  /// The same as solve(), for the E, f, C and d of the previous call (solve() or this),
+  /// unchanged — the caller guarantees it — and any G, h: the elimination of the equality
+  /// rows by pivots (pivot_rows()) and the factorization of the reduced E are reused, only
+  /// G is reduced again. The results are those of solve(), bit for bit. For
+  /// ScreenedLseiSolver's rounds, which differ only in G's rows.
+  LsqStatus solve_with_same_equalities(const Eigen::Ref<const Eigen::MatrixXd>& e,
+                                       const Eigen::Ref<const Eigen::VectorXd>& f,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& c,
+                                       const Eigen::Ref<const Eigen::VectorXd>& d,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& g,
+                                       const Eigen::Ref<const Eigen::VectorXd>& h,
+                                       Eigen::VectorXd& x,
+                                       Eigen::VectorXd& multipliers);
+
   /// The numerical rank of C found by the last solve.
   int equality_rank() const noexcept { return equality_rank_; }
 
@@ -73,6 +89,19 @@ class LseiSolver {
                        Eigen::VectorXd& x,
                        Eigen::VectorXd& multipliers,
                        LsqStatus& status);
+
+  // The pivot path's reduction of E, f, C, d (solve_with_same_equalities() reuses it):
+  // pivot rows and columns, the other rows, the free columns, x_P = w0 - W x_F, the reduced
+  // E, f, C_O, d_O and, without other rows, the QR factorization of the reduced E.
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<Eigen::Index> pivot_row_list_, pivot_cols_, other_rows_, free_cols_;
+  RowMajorMatrix pivot_w_;
+  Eigen::MatrixXd e_p_, e_red_, c_op_, c_red_;
+  Eigen::VectorXd pivot_w0_, f_red_, d_red_, f_hat_;
+  Eigen::HouseholderQR<Eigen::MatrixXd> reduced_qr_;
+  LsiSolver reduced_lsi_;
+  double reduced_tail_ = 0.0;
+  bool reduction_valid_ = false, reduced_qr_valid_ = false, reuse_ = false;
 
   LsiSolver lsi_;
   HftiSolver hfti_;
