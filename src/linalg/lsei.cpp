@@ -181,6 +181,44 @@ void subtract_product(const Eigen::Ref<const Eigen::MatrixXd>& m,
   out -= product;
 }
 
+// out -= M W where W's columns have leading zero rows: in multiple shooting a control value
+// reaches only the node states after it, so W = C_RP^-1 C_RF is a staircase (about half of
+// it exact zeros). With W's columns sorted by their first nonzero row, the rows of W are
+// taken in blocks of kStaircaseRows, each multiplied only into the columns that have started
+// by the block's end (the others are zero there); M's columns are packed once, as by the
+// dense product.
+constexpr Eigen::Index kStaircaseRows = 64;
+
+void subtract_staircase_product(const Eigen::MatrixXd& m,
+                                const RowMajorMatrix& w,
+                                Eigen::MatrixXd& out) {
+  const Eigen::Index k = w.rows(), num_cols = w.cols();
+  std::vector<Eigen::Index> first(static_cast<std::size_t>(num_cols), k);
+  for (Eigen::Index i = k - 1; i >= 0; --i) {
+    for (Eigen::Index j = 0; j < num_cols; ++j)
+      if (w(i, j) != 0.0) first[static_cast<std::size_t>(j)] = i;
+  }
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(num_cols));
+  for (Eigen::Index j = 0; j < num_cols; ++j) order[static_cast<std::size_t>(j)] = j;
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return first[static_cast<std::size_t>(a)] < first[static_cast<std::size_t>(b)];
+  });
+  const RowMajorMatrix sorted = w(Eigen::indexing::all, order);
+  Eigen::MatrixXd product = Eigen::MatrixXd::Zero(m.rows(), num_cols);
+  Eigen::Index started = 0;  // sorted columns whose first nonzero row is above the block's end
+  for (Eigen::Index top = 0; top < k; top += kStaircaseRows) {
+    const Eigen::Index rows = std::min(kStaircaseRows, k - top);
+    while (started < num_cols &&
+           first[static_cast<std::size_t>(order[static_cast<std::size_t>(started)])] < top + rows)
+      ++started;
+    if (started == 0) continue;
+    product.leftCols(started).noalias() +=
+        m.middleCols(top, rows) * sorted.block(top, 0, rows, started);
+  }
+  for (Eigen::Index c = 0; c < num_cols; ++c)
+    out.col(order[static_cast<std::size_t>(c)]) -= product.col(c);
+}
+
 }  // namespace
 
 bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
@@ -221,7 +259,7 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
     // The reduced problem in x_F: M_F - M_P W and rhs - M_P w0 for M = E, C_O (G below).
     e_p_ = e(Eigen::indexing::all, pivot_cols_);
     e_red_ = e(Eigen::indexing::all, free_cols_);
-    e_red_.noalias() -= e_p_ * pivot_w_;
+    subtract_staircase_product(e_p_, pivot_w_, e_red_);
     f_red_ = f;
     f_red_.noalias() -= e_p_ * pivot_w0_;
     c_op_ = c(other_rows_, pivot_cols_);
