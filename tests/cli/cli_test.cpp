@@ -491,11 +491,12 @@ TEST_F(Cli, BenchOfTheRobustnessReproducersPassesAllButTheCrawl) {
 // Problems the team wrote with analytic or literature references (tests/data/own): a state
 // bound and a path constraint that repeat a final condition (the lander), bang-bang minimum
 // time, a free initial state in the Mayer term, parameter estimation at interior times, an
-// interior-point condition, a temperature-controlled reactor, a scalar LQ problem.
+// interior-point condition, a temperature-controlled reactor, a scalar LQ problem, a
+// problem with parameters only (no control).
 TEST_F(Cli, BenchOfTheTeamsOwnFilesPassesAll) {
   const auto run = tomp({"bench", "tests/data/own"});
   EXPECT_EQ(run.status, 0) << run.out << run.err;
-  EXPECT_NE(run.out.find("8 of 8 within tolerance"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("9 of 9 within tolerance"), std::string::npos) << run.out;
 }
 
 TEST_F(Cli, BenchCountsBetterThanTheReferenceAsAPass) {
