@@ -59,21 +59,6 @@ T time_of(const TimeDefinition& time, const ModelVector<T>& parameters, const ch
   return call_model(kind, nullptr, [&] { return time.function.get<T>()(parameters); });
 }
 
-// Fills dz's values with the marker. A dual's derivatives are left as they are: the check
-// reads values only, and a write replaces a whole entry (17 doubles for a Dual<16>, the
-// cost of a full fill on every right-hand side).
-template <class T>
-void mark_unwritten(ModelVector<T>& dz) {
-  const double marker = std::bit_cast<double>(kUnwrittenBits);
-  for (Eigen::Index i = 0; i < dz.size(); ++i) {
-    if constexpr (std::is_same_v<T, double>) {
-      dz.coeffRef(i) = marker;
-    } else {
-      dz.coeffRef(i).set_value(marker);
-    }
-  }
-}
-
 template <class T>
 bool finite(const T& v) {
   return std::isfinite(value_of(v));
@@ -154,7 +139,9 @@ void Simulator<T>::rhs(int segment, double s, const Vector<T>& y, Vector<T>& dy)
     u_work_[static_cast<Eigen::Index>(c)] = controls_[c].value_in_interval(intervals[c], s);
   }
   z_work_ = y.head(num_states_);
-  mark_unwritten(dz_work_);
+  // The marker in the values only: the check reads values, and a write replaces an entry.
+  for (Eigen::Index i = 0; i < dz_work_.size(); ++i)
+    ad::set_value_of(dz_work_.coeffRef(i), std::bit_cast<double>(kUnwrittenBits));
   call_model("dynamics", nullptr, [&] {
     problem.dynamics().template get<T>()(t_work_, z_work_, u_work_, parameters_, dz_work_);
   });

@@ -170,6 +170,20 @@ TEST(Dual, SetValueKeepsDerivatives) {
   EXPECT_EQ(x.derivative(1), 1.0);
 }
 
+TEST(Dual, SetValueOfKeepsADualsDerivativesAndReplacesADouble) {
+  auto x = Dual<3>::variable(2.0, 1);
+  set_value_of(x, -5.0);
+  EXPECT_EQ(x.value(), -5.0);
+  EXPECT_EQ(x.derivative(1), 1.0);
+  auto y = DynamicDual<4>::variable(2.0, 0, 2);
+  set_value_of(y, 7.0);
+  EXPECT_EQ(y.value(), 7.0);
+  EXPECT_EQ(y.derivative(0), 1.0);
+  double z = 2.0;
+  set_value_of(z, 3.0);
+  EXPECT_EQ(z, 3.0);
+}
+
 TEST(Dual, ChainIsTheExtensionPoint) {
   // A user-defined function: the cube root via chain(), value cbrt(x), slope 1/(3 cbrt(x)^2).
   const auto x = Dual<2>::variable(8.0, 0) + 2.0 * Dual<2>::variable(0.0, 1);

@@ -20,6 +20,18 @@ namespace tomp::ad {
 /// The value part of a plain floating-point number: the number itself.
 constexpr double value_of(double x) noexcept { return x; }
 
+/// Sets the value part of x to `value`: a dual number keeps its derivatives (set_value), any
+/// other scalar becomes `value`. For markers that are checked by value_of only, where
+/// rewriting a whole dual (17 doubles for a Dual<16>) would be wasted work.
+template <class T>
+constexpr void set_value_of(T& x, double value) noexcept {
+  if constexpr (requires { x.set_value(value); }) {
+    x.set_value(value);
+  } else {
+    x = T(value);
+  }
+}
+
 }  // namespace tomp::ad
 
 namespace tomp {

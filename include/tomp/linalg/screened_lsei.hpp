@@ -22,7 +22,7 @@ namespace tomp::linalg {
 /// that were active (positive multiplier) in the previous solve of the same row count, the
 /// rows active or violated at x = 0 (h_i >= 0) and the row of largest h_i (never empty);
 /// each round adds every omitted row the solution violates. A failure on a subset, or more than
-/// max_rounds rounds, falls back to one solve on all rows, so statuses are exactly LseiSolver's.
+/// kMaxRounds rounds, falls back to one solve on all rows, so statuses are exactly LseiSolver's.
 class ScreenedLseiSolver {
  public:
   /// Rounds of growing the working set before the fallback to all rows.

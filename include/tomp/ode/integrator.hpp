@@ -409,14 +409,9 @@ class Integrator {
   // whole entry.
   template <class Rhs>
   void evaluate(Rhs& rhs, double t, const State& y, State& dy) {
-    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-    for (Eigen::Index i = 0; i < dy.size(); ++i) {
-      if constexpr (requires(Scalar & v) { v.set_value(kNaN); }) {
-        dy[i].set_value(kNaN);
-      } else {
-        dy[i] = Scalar(kNaN);
-      }
-    }
+    using tomp::ad::set_value_of;
+    for (Eigen::Index i = 0; i < dy.size(); ++i)
+      set_value_of(dy[i], std::numeric_limits<double>::quiet_NaN());
     rhs(t, y, dy);
     if (dy.size() != n_) {
       throw InvalidArgument("Integrator: the right-hand side resized dy to " +
