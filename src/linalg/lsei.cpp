@@ -231,7 +231,7 @@ bool LseiSolver::solve_by_pivots(const Eigen::Ref<const Eigen::MatrixXd>& e,
                                  Eigen::VectorXd& multipliers,
                                  LsqStatus& status) {
   const Eigen::Index n = e.cols(), mc = c.rows(), mg = g.rows();
-  if (mc < kMinPivotRows) return false;
+  if (!pivot_elimination_ || mc < kMinPivotRows) return false;
   const bool reuse = reuse_ && reduction_valid_ && e_red_.rows() == n &&
                      c_red_.rows() + static_cast<Eigen::Index>(pivot_row_list_.size()) == mc;
   if (!reuse) {

@@ -152,6 +152,25 @@ TEST(LseiPivots, WithoutInequalityRowsToo) {
   EXPECT_EQ(pivot_rows, 30);
 }
 
+TEST(LseiPivots, PivotEliminationOffRunsTheOrthogonalPathOnTheSameRows) {
+  std::mt19937 rng(733);
+  const Problem p = shooting_problem(rng, 12, 3, 2, 1, 0.8);
+  LseiSolver pivots, orthogonal;
+  orthogonal.set_pivot_elimination(false);
+  Eigen::VectorXd x, multipliers, x_ref, multipliers_ref;
+  ASSERT_EQ(pivots.solve(p.e, p.f, p.c, p.d, p.g, p.h, x, multipliers), LsqStatus::kOk);
+  ASSERT_EQ(orthogonal.solve(p.e, p.f, p.c, p.d, p.g, p.h, x_ref, multipliers_ref), LsqStatus::kOk);
+  EXPECT_EQ(pivots.pivot_rows(), 36);
+  EXPECT_EQ(orthogonal.pivot_rows(), 0);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + x_ref.cwiseAbs().maxCoeff()));
+  EXPECT_LT((multipliers - multipliers_ref).cwiseAbs().maxCoeff(),
+            1e-9 * (1.0 + multipliers_ref.cwiseAbs().maxCoeff()));
+  // Switched back on, the same solver takes the pivots again.
+  orthogonal.set_pivot_elimination(true);
+  ASSERT_EQ(orthogonal.solve(p.e, p.f, p.c, p.d, p.g, p.h, x_ref, multipliers_ref), LsqStatus::kOk);
+  EXPECT_EQ(orthogonal.pivot_rows(), 36);
+}
+
 TEST(LseiPivots, AnUnstableChainStaysAccurate) {
   // A_k with gain 4: C_RP^-1 grows like 4^k along the chain; beyond the growth limit the
   // orthogonal path takes over, below it the reduction must still be accurate.

@@ -36,6 +36,11 @@ class LseiSolver {
   /// pivot is below tolerance * (largest pivot) counts as dependent on the others.
   void set_rank_tolerance(double tolerance) noexcept { rank_tolerance_ = tolerance; }
 
+  /// Whether solve() may eliminate equality rows by triangular pivots (default true; see
+  /// pivot_rows()). False always runs the orthogonal elimination: the same solution by the
+  /// O(mc n^2) path, for comparisons (bench/lsei_structure) and tests.
+  void set_pivot_elimination(bool enabled) noexcept { pivot_elimination_ = enabled; }
+
   /// Solves min ||E x - f|| s.t. C x = d, G x >= h. E is me x n (me >= n when there are
   /// inequality rows), C is mc x n, G is mg x n. x is resized to n; multipliers to mc + mg
   /// (equalities first, then the inequality multipliers >= 0), satisfying the stationarity
@@ -114,6 +119,7 @@ class LseiSolver {
   int pivot_rows_ = 0;
   int max_iterations_ = 0;
   double rank_tolerance_ = 1e-10;
+  bool pivot_elimination_ = true;
 };
 
 }  // namespace tomp::linalg
