@@ -346,19 +346,31 @@ SegmentRange Transcription::row_segments(int r) const {
 }
 
 std::vector<std::vector<int>> Transcription::jacobian_structure() const {
+  // Row r's entries are the variables acting on one of its segments (and, for a continuity
+  // row, the node state it subtracts). Variables are listed by the segments they act on
+  // first, so that a row visits only its own segments' variables: O(entries), not O(rows n).
+  const int n = num_variables();
+  std::vector<std::vector<int>> acting(static_cast<std::size_t>(num_nodes()));
+  for (int j = 0; j < n; ++j) {
+    const SegmentRange& acts = influence(j);
+    for (int q = acts.first; q <= acts.last; ++q) acting[static_cast<std::size_t>(q)].push_back(j);
+  }
   const int rows = num_equalities() + num_inequalities();
   std::vector<std::vector<int>> structure(static_cast<std::size_t>(rows));
+  std::vector<int> seen(static_cast<std::size_t>(n), -1);  // the last row that took j
   for (int r = 0; r < rows; ++r) {
     const SegmentRange segments = row_segments(r);
     const auto& raw = raw_[static_cast<std::size_t>(row_raw_[static_cast<std::size_t>(r)])];
-    const int subtracted =
-        raw.kind == RawKind::kContinuity ? node_variable(raw.sample, raw.source) : -1;
-    for (int j = 0; j < num_variables(); ++j) {
-      const SegmentRange& acts = influence(j);
-      if (j == subtracted || (acts.first <= segments.last && segments.first <= acts.last)) {
-        structure[static_cast<std::size_t>(r)].push_back(j);
-      }
-    }
+    auto& row = structure[static_cast<std::size_t>(r)];
+    auto take = [&](int j) {
+      if (seen[static_cast<std::size_t>(j)] == r) return;
+      seen[static_cast<std::size_t>(j)] = r;
+      row.push_back(j);
+    };
+    if (raw.kind == RawKind::kContinuity) take(node_variable(raw.sample, raw.source));
+    for (int q = segments.first; q <= segments.last; ++q)
+      for (const int j : acting[static_cast<std::size_t>(q)]) take(j);
+    std::sort(row.begin(), row.end());
   }
   return structure;
 }
