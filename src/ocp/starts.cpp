@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "parallel.hpp"
+#include "state_guess.hpp"
 #include "tomp/error.hpp"
 
 namespace tomp::ocp::detail {
@@ -73,17 +74,41 @@ Eigen::VectorXd start_point(const Transcription& tr, const SolveOptions& options
   if (options.start.size() == 0) {
     return tr.guess();
   }
-  if (options.start.size() != tr.num_variables()) {
-    throw InvalidArgument(fmt::format(
-        "start: {} values, but the problem has {} NLP variables (a start vector of another "
-        "problem or grid?)",
-        options.start.size(),
-        tr.num_variables()));
-  }
   if (!options.start.allFinite()) {
     throw InvalidArgument("start: contains NaN or Inf");
   }
-  return tr.to_scaled(options.start);
+  const Eigen::Index n = tr.num_variables(), shared = tr.num_shared_variables();
+  const auto num_states = static_cast<Eigen::Index>(tr.problem().states().size());
+  const Eigen::Index size = options.start.size();
+  if (size == n) return tr.to_scaled(options.start);
+  // The other transcription's layout: the shared variables lead both (transcription.hpp).
+  if (size == shared && n > shared) {
+    // Single shooting's vector for multiple shooting: the nodes from its simulation.
+    Eigen::VectorXd x = tr.to_physical(tr.guess());
+    x.head(shared) = options.start;
+    const Eigen::MatrixXd nodes = simulated_node_states(tr, options, x);
+    Eigen::VectorXd scaled = tr.to_scaled(x);
+    for (int q = 1; q < tr.num_nodes(); ++q) {
+      for (int i = 0; i < static_cast<int>(num_states); ++i) {
+        // Inside the state bounds, as the guesses are (a simulation may leave them).
+        const int j = tr.node_variable(q, i);
+        scaled[j] = std::clamp(nodes(i, q) / tr.scale()[j], tr.lower()[j], tr.upper()[j]);
+      }
+    }
+    return scaled;
+  }
+  if (n == shared && size > n && num_states > 0 && (size - n) % num_states == 0) {
+    // Multiple shooting's vector for single shooting: its node states are not needed.
+    return tr.to_scaled(options.start.head(n));
+  }
+  throw InvalidArgument(fmt::format(
+      "start: {} values, but the problem has {} NLP variables ({} controls, parameters and free "
+      "initial states; multiple shooting adds {} per node): a start vector of another problem "
+      "or grid?",
+      size,
+      n,
+      shared,
+      num_states));
 }
 
 std::vector<Eigen::VectorXd> spread_start_points(const Transcription& tr,

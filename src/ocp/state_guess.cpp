@@ -19,13 +19,15 @@ double interpolate(const std::vector<double>& values, double s) {
   return (1.0 - w) * values[left] + w * values[left + 1];
 }
 
-}  // namespace
-
-Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& options) {
+// Node states from a simulation of x (physical); `simulation_first`: the simulation wins over
+// the user's state guesses where it reached, else the user's guesses win over it.
+Eigen::MatrixXd node_states(const Transcription& tr,
+                            const SolveOptions& options,
+                            const Eigen::VectorXd& x,
+                            bool simulation_first) {
   const auto& states = tr.problem().states();
   const auto num_states = static_cast<Eigen::Index>(states.size());
   Eigen::MatrixXd guesses = Eigen::MatrixXd::Zero(num_states, tr.num_nodes());
-  const Eigen::VectorXd x = tr.to_physical(tr.guess());
   Simulator<double> simulator(tr, options, options.ode_tolerance);
   // Through the nodes, as single shooting would: valid up to where it stopped.
   const auto status = simulator.propagate(x);
@@ -39,11 +41,14 @@ Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& 
       const int initial_variable = tr.initial_state_variable(static_cast<int>(i));
       const double initial = initial_variable >= 0 ? x[initial_variable] : *state.options.initial;
       double value = initial + s * (state.options.final.value_or(initial) - initial);
-      if (state.guess) {
+      const bool simulated = k < reached && std::isfinite(simulator.breakpoint_states()(i, k));
+      if (simulation_first && simulated) {
+        value = simulator.breakpoint_states()(i, k);
+      } else if (state.guess) {
         value = state.guess(simulator.time_at(s));
       } else if (!state.guess_values.empty()) {
         value = interpolate(state.guess_values, s);
-      } else if (k < reached && std::isfinite(simulator.breakpoint_states()(i, k))) {
+      } else if (simulated) {
         value = simulator.breakpoint_states()(i, k);
       }
       guesses(i, q) = value;
@@ -51,6 +56,18 @@ Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& 
   }
   (void)status;  // a failed simulation still gave the breakpoints it reached
   return guesses;
+}
+
+}  // namespace
+
+Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& options) {
+  return node_states(tr, options, tr.to_physical(tr.guess()), false);
+}
+
+Eigen::MatrixXd simulated_node_states(const Transcription& tr,
+                                      const SolveOptions& options,
+                                      const Eigen::VectorXd& physical) {
+  return node_states(tr, options, physical, true);
 }
 
 }  // namespace tomp::ocp::detail

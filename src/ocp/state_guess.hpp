@@ -15,4 +15,12 @@ namespace tomp::ocp::detail {
 /// initial state, is not used). The transcription's other guesses must be set.
 Eigen::MatrixXd node_state_guesses(const Transcription& tr, const SolveOptions& options);
 
+/// The node states of a simulation of `physical` (the controls, parameters and free initial
+/// states in it; its node states are not read) where it stays finite, else the guesses
+/// above: the nodes of a start given in single shooting's layout, continuous where the
+/// simulation reached.
+Eigen::MatrixXd simulated_node_states(const Transcription& tr,
+                                      const SolveOptions& options,
+                                      const Eigen::VectorXd& physical);
+
 }  // namespace tomp::ocp::detail

@@ -103,6 +103,9 @@ class Transcription {
   /// NLP index of state i's free initial value, or -1 when it is fixed.
   int initial_state_variable(int i) const { return initial_variable_[static_cast<std::size_t>(i)]; }
 
+  /// The variables before the node states (controls, parameters, free initial states): all
+  /// of single shooting's, the leading ones of multiple shooting's (the same layout).
+  int num_shared_variables() const { return node_offset_; }
   /// Shooting segments (1 for single shooting); segment q starts at node q.
   int num_nodes() const { return static_cast<int>(node_breakpoints_.size()); }
   /// The breakpoint index where node q (segment q) starts; node 0 is breakpoint 0.

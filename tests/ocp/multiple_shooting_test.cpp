@@ -197,6 +197,34 @@ TEST(MultipleShooting, StartFromASolutionConvergesAtOnce) {
   EXPECT_NEAR(second.objective, first.objective, 1e-8);
 }
 
+TEST(MultipleShooting, StartsFromTheOtherTranscriptionsVector) {
+  // A single-shooting solution starts multiple shooting (its nodes from the simulation of
+  // it), and a multiple-shooting one starts single shooting (its node states dropped).
+  const auto problem = make_brachistochrone();
+  const Solution single = tomp::ocp::solve(problem, brachistochrone_options());
+  const Solution shot = tomp::ocp::solve(problem, multiple(brachistochrone_options()));
+  ASSERT_TRUE(single.converged()) << single.message;
+  ASSERT_TRUE(shot.converged()) << shot.message;
+  ASSERT_LT(single.x.size(), shot.x.size());
+  SolveOptions to_multiple = multiple(brachistochrone_options());
+  to_multiple.start = single.x;
+  const Solution multiple_warm = tomp::ocp::solve(problem, to_multiple);
+  ASSERT_TRUE(multiple_warm.converged()) << multiple_warm.message;
+  EXPECT_LE(multiple_warm.iterations, 3);
+  EXPECT_NEAR(multiple_warm.objective, shot.objective, 1e-7);
+  SolveOptions to_single = brachistochrone_options();
+  to_single.start = shot.x;
+  const Solution single_warm = tomp::ocp::solve(problem, to_single);
+  ASSERT_TRUE(single_warm.converged()) << single_warm.message;
+  EXPECT_LE(single_warm.iterations, 3);
+  EXPECT_NEAR(single_warm.objective, single.objective, 1e-7);
+  // Any other size is another problem or grid: an input error in both transcriptions.
+  for (SolveOptions options : {brachistochrone_options(), multiple(brachistochrone_options())}) {
+    options.start = Eigen::VectorXd::Constant(single.x.size() + 1, 0.5);
+    EXPECT_THROW((void)tomp::ocp::solve(problem, options), tomp::InvalidArgument);
+  }
+}
+
 TEST(MultipleShooting, OptionNamesRoundTrip) {
   for (const auto method : {TranscriptionMethod::kSingle, TranscriptionMethod::kMultiple}) {
     EXPECT_EQ(tomp::ocp::parse_transcription_method(tomp::ocp::to_string(method)), method);

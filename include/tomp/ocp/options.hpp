@@ -192,7 +192,11 @@ struct SolveOptions {
   IterationCallback callback{};
   /// Start from this NLP vector (physical units, the layout of Solution::x, e.g. the x of a
   /// checkpoint written from IterationProgress::x) instead of the problem's guesses. Empty
-  /// (the default): the guesses. Its size must be the number of NLP variables.
+  /// (the default): the guesses. Its size is the number of NLP variables, or that of the
+  /// other transcription of the same problem and grids: single shooting's vector (the
+  /// controls, parameters and free initial states) starts multiple shooting with the node
+  /// states of its simulation; multiple shooting's starts single shooting without its node
+  /// states.
   Eigen::VectorXd start{};
   /// When set, one line per iteration is written here (the default logger).
   std::ostream* log = nullptr;
