@@ -31,6 +31,13 @@ configure_file(cmake/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/tomp/ve
 file(GLOB_RECURSE tomp_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_library(tomp ${tomp_sources})
 add_library(tomp::tomp ALIAS tomp)
+# The modules' include graph, checked at every build: a wrong include is a build error.
+add_custom_target(tomp_layering ALL
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layering.cmake
+  COMMENT "Checking the modules' include graph (cmake/check_layering.cmake)"
+  VERBATIM)
+add_dependencies(tomp tomp_layering)
 target_compile_features(tomp PUBLIC cxx_std_20)
 target_include_directories(tomp
   PUBLIC

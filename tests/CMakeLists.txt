@@ -47,3 +47,17 @@ if(NOT TOMP_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)
 endif()
+
+# The modules' include graph (cmake/check_layering.cmake, also run at every build): the tree
+# follows it, and the check reports a wrong public and a wrong private include.
+add_test(NAME layering.TheSourceTreeFollowsTheModuleGraph
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+    -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering.AWrongIncludeIsReported
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering
+    -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+set_tests_properties(layering.AWrongIncludeIsReported PROPERTIES
+  PASS_REGULAR_EXPRESSION
+  "include/tomp/ode/wrong.hpp: includes \"tomp/ocp/solve.hpp\".*src/nlp/wrong.cpp: includes \"../ocp/simulator.hpp\"")
+set_tests_properties(layering.TheSourceTreeFollowsTheModuleGraph layering.AWrongIncludeIsReported
+  PROPERTIES LABELS layering)

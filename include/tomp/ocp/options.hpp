@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tomp/nlp.hpp"
+#include "tomp/nlp/solver.hpp"
 #include "tomp/ocp/iteration.hpp"
 #include "tomp/ode.hpp"
 
