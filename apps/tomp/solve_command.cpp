@@ -102,12 +102,22 @@ ExitStatus solve_command(const SolveArguments& arguments) {
   // Installed only now: an input error or Ctrl-C before the solve ends the process as usual.
   InterruptGuard guard;
   IterateSink sink;
+  bool checkpoint_written = false;
   if (!arguments.checkpoint.empty()) {
     sink = [&](int iteration, double objective, const Eigen::VectorXd& x) {
       write_checkpoint(arguments.checkpoint, fingerprint, iteration, objective, x);
+      checkpoint_written = true;
     };
   }
   const auto result = run(file, arguments.quiet ? nullptr : &std::cerr, sink);
+  if (!arguments.checkpoint.empty() && !checkpoint_written) {
+    // The solve ended before its first accepted iteration (it converged at its start, or
+    // failed there): the checkpoint still holds where it ended, for a later --resume.
+    const Eigen::VectorXd& x = file.is_ocp() ? std::get<ocp::Solution>(result.result).x
+                                             : std::get<nlp::SolverSummary>(result.result).x;
+    if (x.size() > 0 && x.allFinite())
+      write_checkpoint(arguments.checkpoint, fingerprint, result.iterations, result.objective, x);
+  }
   const int signal_number = interrupt_signal();
   if (signal_number != 0) {
     std::cerr << fmt::format(

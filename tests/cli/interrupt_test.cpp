@@ -163,31 +163,39 @@ TEST_F(CliInterrupt, CheckpointOfAnotherProblemIsAnInputError) {
 
 TEST_F(CliInterrupt, ACheckpointResumesTheOtherTranscription) {
   // Same problem and grids, the other transcription: single shooting's checkpoint starts
-  // multiple shooting (the nodes from its simulation) and the other way round.
+  // multiple shooting (the nodes from its simulation), whose checkpoint starts single
+  // shooting again (its node states dropped). The resumed solves start at an optimum and may
+  // end before an accepted iteration: their checkpoint still holds the end point.
   const auto single = path("single.json");
   const auto shot = path("multiple.json");
-  const std::string file = "examples/brachistochrone.toml";
-  ASSERT_EQ(run_tomp({"solve", file, "--checkpoint", single, "--quiet"}, scratch_).status, 0);
-  ASSERT_EQ(
-      run_tomp({"solve", file, "--set", "transcription=multiple", "--checkpoint", shot, "--quiet"},
-               scratch_)
-          .status,
-      0);
   const auto json = path("r.json");
-  const auto to_multiple = run_tomp(
-      {"solve", file, "--set", "transcription=multiple", "--resume", single, "--json", json},
-      scratch_);
+  const std::string file = "examples/brachistochrone.toml";
+  const auto first = run_tomp({"solve", file, "--checkpoint", single, "--quiet"}, scratch_);
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto to_multiple = run_tomp({"solve",
+                                     file,
+                                     "--set",
+                                     "transcription=multiple",
+                                     "--resume",
+                                     single,
+                                     "--checkpoint",
+                                     shot,
+                                     "--json",
+                                     json,
+                                     "--quiet"},
+                                    scratch_);
   ASSERT_EQ(to_multiple.status, 0) << to_multiple.out << to_multiple.err;
   const auto resumed = Json::parse(read_file(json));
   EXPECT_EQ(resumed.at("status"), "converged");
   EXPECT_LE(resumed.at("iterations").get<int>(), 3);
+  EXPECT_EQ(resumed.at("reference").at("verdict"), "within");
+  ASSERT_TRUE(fs::exists(shot));
   const auto to_single =
       run_tomp({"solve", file, "--resume", shot, "--json", json, "--quiet"}, scratch_);
   ASSERT_EQ(to_single.status, 0) << to_single.out << to_single.err;
   const auto back = Json::parse(read_file(json));
   EXPECT_EQ(back.at("status"), "converged");
   EXPECT_LE(back.at("iterations").get<int>(), 3);
-  EXPECT_EQ(resumed.at("reference").at("verdict"), "within");
   EXPECT_EQ(back.at("reference").at("verdict"), "within");
 }
 
