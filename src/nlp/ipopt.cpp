@@ -507,6 +507,9 @@ class IpoptSolver final : public Solver {
     if (options_.ipopt.mumps_mem_percent < 0)
       throw InvalidArgument(fmt::format("ipopt.mumps_mem_percent: {}, expected >= 0",
                                         options_.ipopt.mumps_mem_percent));
+    if (options_.ipopt.mumps_permuting_scaling < -1 || options_.ipopt.mumps_permuting_scaling > 7)
+      throw InvalidArgument(fmt::format("ipopt.mumps_permuting_scaling: {}, expected -1..7",
+                                        options_.ipopt.mumps_permuting_scaling));
     if (options_.ipopt.limited_memory_history < 1)
       throw InvalidArgument(fmt::format("ipopt.limited_memory_history: {}, expected >= 1",
                                         options_.ipopt.limited_memory_history));
@@ -669,6 +672,10 @@ class IpoptSolver final : public Solver {
     set_string("hessian_approximation", exact_hessian ? "exact" : "limited-memory");
     set_integer("limited_memory_max_history", options_.ipopt.limited_memory_history);
     set_integer("mumps_mem_percent", options_.ipopt.mumps_mem_percent);
+    // -1: MUMPS's automatic choice, unless the caller (ocp::solve) chose for its structure.
+    set_integer(
+        "mumps_permuting_scaling",
+        options_.ipopt.mumps_permuting_scaling < 0 ? 7 : options_.ipopt.mumps_permuting_scaling);
     set_string("linear_solver", options_.ipopt.linear_solver);
     set_string("mu_strategy", options_.ipopt.mu_strategy);
     set_number("tol", common.accuracy);

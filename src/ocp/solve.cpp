@@ -313,9 +313,11 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
       return false;
     };
   }
+  nlp::IpoptOptions ipopt = options.ipopt;
+  if (ipopt.mumps_permuting_scaling < 0 && options.transcription == TranscriptionMethod::kMultiple)
+    ipopt.mumps_permuting_scaling = 0;  // no MC64 scaling of the banded KKT (its doc comment)
   const auto summary =
-      nlp::make_solver(
-          {.solver = options.nlp_solver, .common = nlp_options, .ipopt = options.ipopt})
+      nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options, .ipopt = ipopt})
           ->solve(options.derivative_scaling
                       ? scaling.wrap(nlp_problem, start_point, start_g, start_jacobian)
                       : nlp_problem,

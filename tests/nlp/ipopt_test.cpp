@@ -509,6 +509,11 @@ TEST_F(Ipopt, RejectsBadOptionsAndProblems) {
   options.ipopt.mumps_mem_percent = -1;
   EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
   options = ipopt_options();
+  options.ipopt.mumps_permuting_scaling = 8;
+  EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
+  options.ipopt.mumps_permuting_scaling = -2;
+  EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
+  options = ipopt_options();
   options.ipopt.continuations = -1;
   EXPECT_THROW(tomp::nlp::make_solver(options), tomp::InvalidArgument);
   NlpProblem bad = hs71();

@@ -147,6 +147,21 @@ TEST(OcpRobustness, ZeroGradientRowOfAFinalConditionDoesNotEndTheSolve) {
   EXPECT_TRUE(solution.history.front().elastic);
 }
 
+TEST(OcpRobustness, ZeroGradientRowWithMultipleShootingAndIpopt) {
+  // The same rest guess with multiple shooting and IPOPT: the y-continuity rows are
+  // dependent there, and with MUMPS's weighted-matching scaling (IPOPT's default,
+  // mumps_permuting_scaling = 7) every regularized KKT matrix was "singular": restoration
+  // failed at iteration 1. tomp's default for multiple shooting (no MUMPS scaling) converges.
+  if (!tomp::nlp::is_available(tomp::nlp::NlpSolver::kIpopt)) GTEST_SKIP() << "no IPOPT";
+  auto options = file_options(1e-8, 1e-10, 300);
+  options.transcription = tomp::ocp::TranscriptionMethod::kMultiple;
+  options.nlp_solver = tomp::nlp::NlpSolver::kIpopt;
+  const auto solution = tomp::ocp::solve(parking(), options);
+  ASSERT_EQ(solution.status, SolveStatus::kConverged) << solution.brief_report() << "\n"
+                                                      << solution.message;
+  EXPECT_NEAR(solution.objective, 1.08906508, 1e-7);
+}
+
 TEST(OcpRobustness, FreeFinalTimeAtItsBoundDoesNotEndTheSolve) {
   const auto solution = tomp::ocp::solve(gantry_crane(), file_options(1e-8, 1e-10, 300));
   ASSERT_EQ(solution.status, SolveStatus::kConverged) << solution.brief_report() << "\n"

@@ -115,6 +115,18 @@ struct IpoptOptions {
   /// faults cost 20-30% of a small solve (bench/ocp_transcriptions, the brachistochrone with
   /// multiple shooting: 69 -> 51 ms); when MUMPS runs out, IPOPT raises this and refactorizes.
   int mumps_mem_percent = 50;
+  /// MUMPS's permutation and scaling of the KKT matrix (mumps_permuting_scaling): 0 none,
+  /// 1..4 column permutations only, 5 and 6 a weighted matching with scaling (MC64), 7
+  /// MUMPS's automatic choice (IPOPT's default; it takes 5 on tomp's problems), or -1 (the
+  /// default): 0 for ocp::solve's multiple shooting, 7 otherwise. Why: on multiple
+  /// shooting's banded KKT matrices with IPOPT's regularization of dependent continuity
+  /// rows, the matching's scaling made MUMPS report "singular" at R2a's rest guess
+  /// (restoration failed at iteration 1; with 0: converged in 12) and, at 400 segments of the
+  /// quadrotor, one negative eigenvalue too many, refactorized five times (with 0: 1.7x
+  /// faster, linear growth); on a dense Jacobian whose row vanishes at an infeasible
+  /// stationary point the scaling finds the infeasibility in 59 iterations, 240 without.
+  /// docs/nlp.md, "MUMPS's scaling".
+  int mumps_permuting_scaling = -1;
   /// IPOPT's linear_solver ("mumps" is the one Debian's coinor-libipopt builds with).
   std::string linear_solver = "mumps";
   /// IPOPT's mu_strategy: "monotone" (IPOPT's default) or "adaptive".
