@@ -9,6 +9,11 @@ cmake_minimum_required(VERSION 3.25)  # the project's policies (IN_LIST)
 if(NOT DEFINED ROOT)
   message(FATAL_ERROR "check_layering: pass -DROOT=<source dir>")
 endif()
+get_filename_component(ROOT "${ROOT}" ABSOLUTE)
+if(NOT IS_DIRECTORY "${ROOT}/include/tomp" OR NOT IS_DIRECTORY "${ROOT}/src")
+  # A wrong folder would otherwise pass: no files, no violations.
+  message(FATAL_ERROR "check_layering: ${ROOT} has no include/tomp and src folders")
+endif()
 
 set(shared_headers error assert version)
 # What each module may include besides itself (arrows point one way: ad and linalg at the

@@ -1,4 +1,4 @@
 // SPDX-License-Identifier: Apache-2.0
 // A fixture of tests/CMakeLists.txt (layering.*), never compiled: a private header of ocp.
-#include "tomp/error.hpp"
 #include "../ocp/simulator.hpp"
+#include "tomp/error.hpp"
