@@ -315,7 +315,7 @@ Solution solve_one(const Problem& problem, const SolveOptions& options) {
   }
   nlp::IpoptOptions ipopt = options.ipopt;
   if (ipopt.mumps_permuting_scaling < 0 && options.transcription == TranscriptionMethod::kMultiple)
-    ipopt.mumps_permuting_scaling = 0;  // no MC64 scaling of the banded KKT (its doc comment)
+    ipopt.mumps_permuting_scaling = 0;  // no MC64 scaling of the banded KKT (see the option)
   const auto summary =
       nlp::make_solver({.solver = options.nlp_solver, .common = nlp_options, .ipopt = ipopt})
           ->solve(options.derivative_scaling

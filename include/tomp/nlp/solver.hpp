@@ -117,7 +117,7 @@ struct IpoptOptions {
   int mumps_mem_percent = 50;
   /// MUMPS's permutation and scaling of the KKT matrix (mumps_permuting_scaling): 0 none,
   /// 1..4 column permutations only, 5 and 6 a weighted matching with scaling (MC64), 7
-  /// MUMPS's automatic choice (IPOPT's default; it takes 5 on tomp's problems), or -1 (the
+  /// MUMPS's automatic choice (IPOPT's default; it took 5 on R2a's KKT matrices), or -1 (the
   /// default): 0 for ocp::solve's multiple shooting, 7 otherwise. Why: on multiple
   /// shooting's banded KKT matrices with IPOPT's regularization of dependent continuity
   /// rows, the matching's scaling made MUMPS report "singular" at R2a's rest guess
