@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "tomp/linalg/lsei.hpp"
@@ -149,50 +151,33 @@ int main(int argc, char** argv) {
     }
   }
   if (!smoke) {
+    // Growth exponents of both paths between two table entries (segment index, state index).
+    using Entry = std::pair<std::size_t, std::size_t>;
+    auto growth = [&](const std::string& label, Entry from, Entry to, double size1, double size2) {
+      auto ms = [](const auto& table, Entry at) { return table[at.first][at.second]; };
+      fmt::print("growth exponent in {}: pivots {:.2f}, orthogonal {:.2f}\n",
+                 label,
+                 exponent(ms(pivot_ms, from), ms(pivot_ms, to), size1, size2),
+                 exponent(ms(orthogonal_ms, from), ms(orthogonal_ms, to), size1, size2));
+    };
     const std::size_t last_n = segment_counts.size() - 1, last_s = state_counts.size() - 1;
-    fmt::print(
-        "growth exponent in the states ({} -> {}) at N = {}: pivots {:.2f}, orthogonal "
-        "{:.2f}\n",
-        state_counts.front(),
-        state_counts.back(),
-        segment_counts[last_n],
-        exponent(pivot_ms[last_n].front(),
-                 pivot_ms[last_n][last_s],
-                 state_counts.front(),
-                 state_counts.back()),
-        exponent(orthogonal_ms[last_n].front(),
-                 orthogonal_ms[last_n][last_s],
-                 state_counts.front(),
-                 state_counts.back()));
-    fmt::print(
-        "growth exponent in the segments ({} -> {}) at {} states: pivots {:.2f}, "
-        "orthogonal {:.2f}\n",
-        segment_counts.front(),
-        segment_counts.back(),
-        state_counts[last_s],
-        exponent(pivot_ms.front()[last_s],
-                 pivot_ms[last_n][last_s],
-                 segment_counts.front(),
-                 segment_counts.back()),
-        exponent(orthogonal_ms.front()[last_s],
-                 orthogonal_ms[last_n][last_s],
-                 segment_counts.front(),
-                 segment_counts.back()));
-    fmt::print(
-        "growth exponent in segments x states ({} x {} -> {} x {}): pivots {:.2f}, "
-        "orthogonal {:.2f}\n",
-        segment_counts.front(),
-        state_counts.front(),
-        segment_counts.back(),
-        state_counts.back(),
-        exponent(pivot_ms.front().front(),
-                 pivot_ms[last_n][last_s],
-                 segment_counts.front() * state_counts.front(),
-                 segment_counts.back() * state_counts.back()),
-        exponent(orthogonal_ms.front().front(),
-                 orthogonal_ms[last_n][last_s],
-                 segment_counts.front() * state_counts.front(),
-                 segment_counts.back() * state_counts.back()));
+    const double n1 = segment_counts.front(), n2 = segment_counts.back();
+    const double s1 = state_counts.front(), s2 = state_counts.back();
+    growth(fmt::format("the states ({} -> {}) at N = {}", s1, s2, n2),
+           {last_n, 0},
+           {last_n, last_s},
+           s1,
+           s2);
+    growth(fmt::format("the segments ({} -> {}) at {} states", n1, n2, s2),
+           {0, last_s},
+           {last_n, last_s},
+           n1,
+           n2);
+    growth(fmt::format("segments x states ({} x {} -> {} x {})", n1, s1, n2, s2),
+           {0, 0},
+           {last_n, last_s},
+           n1 * s1,
+           n2 * s2);
   }
   fmt::print("{}\n", all_ok ? "both paths agree on every size" : "NOT all sizes agree");
   return all_ok ? 0 : 1;
